@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(hilbench VERSION 0.1.0 LANGUAGES CXX)
+
+# hilbench: a hardware-in-the-loop test bench that *is* a pendulum lab device.
+# Every dependency comes from a Debian 12 package; hilbench.sh installs them.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(HILBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HILBENCH_WERROR "Treat warnings as errors" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(HILBENCH_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(HILBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Fixtures (plant presets, protocol layouts) are data read at run time. The build tree knows where the
+# source tree keeps them; HILBENCH_FIXTURES overrides it for an installed or relocated binary.
+set(HILBENCH_FIXTURES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+
+add_subdirectory(plant)
+add_subdirectory(server)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,22 @@
+# The plant layer: physics, sensors and actuators in physical units. No bytes, no wall clock.
+# An OBJECT library so that every model's self-registration object is linked into each executable
+# (a static archive would let the linker drop model files nothing references by name).
+add_library(hilbench_plant OBJECT
+  parameter_schema.cpp
+  json_file.cpp
+  fixtures_path.cpp
+  integrator_settings.cpp
+  plant_registry.cpp
+  plant_definition.cpp
+  integrator.cpp
+  cvode_integrator.cpp
+  rk4_integrator.cpp
+  plant_simulator.cpp
+  zoh_run.cpp
+  models/aeroshield_model.cpp
+)
+target_include_directories(hilbench_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(hilbench_plant PRIVATE HILBENCH_FIXTURES_DIR="${HILBENCH_FIXTURES_DIR}")
+target_link_libraries(hilbench_plant PUBLIC
+  Eigen3::Eigen SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+  SUNDIALS::sunlinsoldense_shared nlohmann_json::nlohmann_json)

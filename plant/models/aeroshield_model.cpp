@@ -1,0 +1,143 @@
+#include "aeroshield_model.hpp"
+
+#include <numbers>
+
+#include "../plant_registry.hpp"
+
+namespace hilbench {
+
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+const std::array<SignalSpec, AeroShieldModel::state_count> kStates{{
+    {"theta_rad", "rad", "pendulum angle from the resting angle (positive: the way thrust pushes)"},
+    {"omega_rad_s", "rad/s", "pendulum angular velocity"},
+    {"motor_v", "V", "lagged RMS motor voltage w (first-order motor/propeller dynamics)"},
+}};
+const std::array<SignalSpec, 1> kInputs{{{"u_vrms", "V", "commanded RMS motor voltage, 0..u_max_vrms"}}};
+const std::array<SignalSpec, 1> kDisturbances{{{"torque_nm", "N m", "external torque on the pendulum"}}};
+const std::array<SignalSpec, 4> kOutputs{{
+    {"theta_deg", "deg", "pendulum angle"},
+    {"omega_deg_s", "deg/s", "pendulum angular velocity"},
+    {"thrust_rad_s2", "rad/s^2", "angular acceleration produced by the propeller"},
+    {"contact", "", "0 free, -1 resting on the low stopper, +1 resting on the high stopper"},
+}};
+const std::array<GuardSpec, AeroShieldModel::guard_count> kGuards{{
+    {"impact_low", -1},
+    {"impact_high", -1},
+    {"release_low", -1},
+    {"release_high", -1},
+}};
+
+// Defaults of the shipped preset are the identified model of aeroshield-mcu.md section 6; the schema only
+// bounds what is physically meaningful.
+const std::array<ParameterSpec, AeroShieldModel::param_count> kParams{{
+    {"thrust_a", "rad/(s^2 V^2)", 0.0, inf, "thrust acceleration per squared lagged motor voltage"},
+    {"gravity_b", "1/s^2", 0.0, inf, "gravity acceleration coefficient (small-angle w0^2 = b cos e)"},
+    {"gravity_offset_e", "rad", -1.5, 1.5, "offset of the gravity term (sin(θ+e) − sin e)"},
+    {"viscous_c", "1/s", 0.0, inf, "viscous friction (seed eq. 7, per unit inertia)"},
+    {"coulomb_f", "rad/s^2", 0.0, inf, "Coulomb friction level (seed eq. 8, per unit inertia)"},
+    {"coulomb_kc", "s/rad", 0.0, inf, "Coulomb tanh smoothing coefficient k_c"},
+    {"sticky_ks", "rad/s^2", 0.0, inf, "Stribeck 'sticky' friction coefficient k_s (seed eq. 12)"},
+    {"sticky_breakaway_rad_s", "rad/s", 1e-6, inf, "breakaway speed; Stribeck speed = sqrt(2) times it (eq. 13)"},
+    {"air_ka", "1/rad", 0.0, inf, "air drag coefficient k_a (seed eq. 15, per unit inertia)"},
+    {"air_kr", "s/rad", 0.0, inf, "air drag tanh smoothing coefficient k_r"},
+    {"motor_tau_s", "s", 1e-5, inf, "motor/propeller time constant τ"},
+    {"u_max_vrms", "V", 0.0, inf, "largest RMS motor voltage (PWM 255)"},
+    {"inertia_kg_m2", "kg m^2", 1e-9, inf, "pendulum inertia about the pivot; converts external torques"},
+    {"stopper_low_deg", "deg", -180.0, 0.0, "lower physical stopper"},
+    {"stopper_high_deg", "deg", 0.0, 360.0, "upper physical stopper"},
+    {"stopper_restitution", "", 0.0, 0.99, "coefficient of restitution at a stopper"},
+    {"stopper_capture_rad_s", "rad/s", 0.0, inf, "rebound speed below which the pendulum comes to rest on a stopper"},
+}};
+
+const bool registered = register_plant_model<AeroShieldModel>(
+    "aeroshield", "AeroShield propeller pendulum (seed 003): identified model with motor lag and stoppers");
+
+}  // namespace
+
+AeroShieldModel::AeroShieldModel() : params_(kParams) {}
+
+std::span<const SignalSpec> AeroShieldModel::state_specs() const { return kStates; }
+std::span<const SignalSpec> AeroShieldModel::input_specs() const { return kInputs; }
+std::span<const SignalSpec> AeroShieldModel::disturbance_specs() const { return kDisturbances; }
+std::span<const SignalSpec> AeroShieldModel::output_specs() const { return kOutputs; }
+std::span<const ParameterSpec> AeroShieldModel::parameter_specs() const { return kParams; }
+std::span<const GuardSpec> AeroShieldModel::guard_specs() const { return kGuards; }
+
+void AeroShieldModel::parameters_changed() {
+  sin_e_ = std::sin(params_[gravity_offset_e]);
+  stribeck_speed_ = std::sqrt(2.0) * params_[sticky_breakaway];
+  low_rad_ = params_[stopper_low_deg] * kDegToRad;
+  high_rad_ = params_[stopper_high_deg] * kDegToRad;
+}
+
+void AeroShieldModel::condition_inputs(std::span<double> u) const {
+  u[0] = std::isfinite(u[0]) ? std::clamp(u[0], 0.0, params_[u_max]) : 0.0;
+}
+
+void AeroShieldModel::guards(const EvalContext& ctx, std::span<const double> x, std::span<double> g) const {
+  // Every guard is positive while nothing happens and falls through zero at its event; guards that do
+  // not apply in the current mode are held at a constant 1.
+  const int contact = ctx.mode[0];
+  g[impact_low] = contact == free ? x[theta] - low_rad_ : 1.0;
+  g[impact_high] = contact == free ? high_rad_ - x[theta] : 1.0;
+  g[release_low] = contact == on_low ? -free_acceleration_at_rest(low_rad_, ctx, x[motor_v]) : 1.0;
+  g[release_high] = contact == on_high ? free_acceleration_at_rest(high_rad_, ctx, x[motor_v]) : 1.0;
+}
+
+bool AeroShieldModel::on_event(std::size_t guard, EvalContext& ctx, std::span<double> x, std::span<int> mode) const {
+  switch (guard) {
+    case impact_low:
+    case impact_high: {
+      if (mode[0] != free) return false;
+      const bool low = guard == impact_low;
+      const double limit = low ? low_rad_ : high_rad_;
+      const double rebound = -params_[stopper_restitution] * x[omega];
+      x[theta] = limit;  // the root finder stops within tolerance of the contact; put it exactly there
+      const double pressing = free_acceleration_at_rest(limit, ctx, x[motor_v]);
+      const bool pressed_back = low ? pressing <= 0.0 : pressing >= 0.0;
+      if (std::abs(rebound) < params_[stopper_capture] && pressed_back) {
+        x[omega] = 0.0;
+        mode[0] = low ? on_low : on_high;
+      } else {
+        x[omega] = rebound;
+      }
+      return true;
+    }
+    case release_low:
+    case release_high:
+      if (mode[0] == free) return false;
+      mode[0] = free;
+      x[omega] = 0.0;
+      return true;
+    default:
+      return false;
+  }
+}
+
+void AeroShieldModel::on_state_edited(std::span<double> x, std::span<int> mode) const {
+  // An external edit (tap, hold) may move the pendulum off a stopper or past it.
+  if (mode[0] == on_low && x[omega] > 0.0) mode[0] = free;
+  if (mode[0] == on_high && x[omega] < 0.0) mode[0] = free;
+  if (mode[0] != free) x[omega] = 0.0;
+  x[theta] = std::clamp(x[theta], low_rad_, high_rad_);
+}
+
+void AeroShieldModel::outputs(const EvalContext& ctx, std::span<const double> x, std::span<double> y) const {
+  y[0] = x[theta] / kDegToRad;
+  y[1] = x[omega] / kDegToRad;
+  y[2] = x[motor_v] > 0.0 ? params_[thrust_a] * x[motor_v] * x[motor_v] : 0.0;
+  y[3] = ctx.mode.empty() ? 0.0 : ctx.mode[0];
+}
+
+double AeroShieldModel::mechanical_energy(std::span<const double> x) const {
+  // Per unit inertia: ½θ̇² + V(θ) with V' = b(sin(θ+e) − sin e), V(0) = 0; scaled by J to joules.
+  const double e = params_[gravity_offset_e];
+  const double potential = params_[gravity_b] * (std::cos(e) - std::cos(x[theta] + e) - x[theta] * sin_e_);
+  return params_[inertia] * (0.5 * x[omega] * x[omega] + potential);
+}
+
+}  // namespace hilbench

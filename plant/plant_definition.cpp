@@ -1,0 +1,77 @@
+#include "plant_definition.hpp"
+
+#include <algorithm>
+
+#include "config_error.hpp"
+#include "fixtures_path.hpp"
+#include "json_file.hpp"
+#include "plant_registry.hpp"
+
+namespace hilbench {
+
+namespace fs = std::filesystem;
+
+PlantDefinition load_plant_file(const fs::path& file, std::string name) {
+  const nlohmann::json root = read_json_file(file);
+  const std::string where = file.string();
+  if (!root.is_object()) throw ConfigError(where + ": expected a JSON object at the top level");
+  reject_unknown_keys(root, {"model", "description", "protocol", "params", "integrator"}, where);
+
+  PlantDefinition def;
+  def.name = std::move(name);
+  def.file = file;
+  const std::string model_name = require_string(root, "model", where);
+  const RegisteredModel* registered = PlantModelRegistry::instance().find(model_name);
+  if (registered == nullptr) {
+    std::string known;
+    for (const auto& n : PlantModelRegistry::instance().names()) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError(where + ".model: unknown model \"" + model_name + "\" (known: " + known + ")");
+  }
+  if (root.contains("description")) def.description = require_string(root, "description", where);
+  def.protocol = root.contains("protocol") ? require_string(root, "protocol", where) : model_name;
+  def.model = registered->create();
+  def.model->parameters().apply_json(require_key(root, "params", where), where + ": params", true);
+  def.model->parameters_changed();
+  if (root.contains("integrator")) def.integrator = parse_integrator_settings(root.at("integrator"), where + ": integrator");
+  return def;
+}
+
+PlantDefinition load_plant(const std::string& name_or_path) {
+  const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
+                               (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
+  if (looks_like_path) {
+    const fs::path file(name_or_path);
+    if (!fs::exists(file)) throw ConfigError(name_or_path + ": plant file not found");
+    return load_plant_file(file, file.stem().string());
+  }
+  const fs::path file = fixtures_dir() / "plants" / (name_or_path + ".json");
+  if (!fs::exists(file)) {
+    std::string known;
+    for (const auto& p : list_presets()) known += (known.empty() ? "" : ", ") + p.name;
+    throw ConfigError("unknown plant '" + name_or_path + "' (presets: " + known +
+                      "; or give a path to a plant .json)");
+  }
+  return load_plant_file(file, name_or_path);
+}
+
+std::vector<PresetSummary> list_presets() {
+  std::vector<PresetSummary> out;
+  const fs::path dir = fixtures_dir() / "plants";
+  if (!fs::is_directory(dir)) return out;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    PresetSummary summary{entry.path().stem().string(), "?", ""};
+    try {
+      const nlohmann::json root = read_json_file(entry.path());
+      summary.model = root.value("model", "?");
+      summary.description = root.value("description", "");
+    } catch (const ConfigError& e) {
+      summary.description = std::string("(unreadable: ") + e.what() + ")";
+    }
+    out.push_back(std::move(summary));
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  return out;
+}
+
+}  // namespace hilbench

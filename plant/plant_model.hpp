@@ -1,0 +1,85 @@
+#pragma once
+// The plant interface (Drake-style: explicit continuous state, discrete mode, inputs, disturbances,
+// parameters, outputs). Physics lives behind this interface and never sees bytes or wall time.
+//
+// A model is a hybrid system:  x' = f(t, x, u, d; mode, p)  between events; guard functions g_i(t, x, ...)
+// whose zero crossings (found by the integrator's root finder) are handed to on_event(), which may jump
+// x and change the discrete mode (a stopper impact, a stick/slip switch).
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "parameter_schema.hpp"
+
+namespace hilbench {
+
+struct SignalSpec {
+  std::string name;
+  std::string unit;
+  std::string meaning;
+};
+
+// Everything except the continuous state that the right-hand side depends on.
+struct EvalContext {
+  double t = 0.0;
+  std::span<const double> u;     // physical inputs (volts, ...), in input_specs() order
+  std::span<const double> d;     // external disturbances (torques, ...), in disturbance_specs() order
+  std::span<const int> mode;     // discrete state, model-defined meaning
+};
+
+// Which way a guard crossing counts: +1 rising only, -1 falling only, 0 both. A directed guard found on
+// its event side after a discontinuous change (g < 0 for -1, g > 0 for +1) fires at once.
+struct GuardSpec {
+  std::string name;
+  int direction = 0;
+};
+
+class PlantModel {
+ public:
+  virtual ~PlantModel() = default;
+
+  [[nodiscard]] virtual std::string model_name() const = 0;
+  [[nodiscard]] virtual std::span<const SignalSpec> state_specs() const = 0;
+  [[nodiscard]] virtual std::span<const SignalSpec> input_specs() const = 0;
+  [[nodiscard]] virtual std::span<const SignalSpec> disturbance_specs() const = 0;
+  [[nodiscard]] virtual std::span<const SignalSpec> output_specs() const = 0;
+  [[nodiscard]] virtual std::span<const ParameterSpec> parameter_specs() const = 0;
+
+  [[nodiscard]] virtual ParameterSet& parameters() = 0;
+  [[nodiscard]] virtual const ParameterSet& parameters() const = 0;
+  // Called after parameters change so models can refresh derived constants.
+  virtual void parameters_changed() {}
+
+  // Number of discrete mode variables and their initial values.
+  [[nodiscard]] virtual std::vector<int> initial_mode() const { return {}; }
+
+  // Clamp/condition a physical input to what the actuator can deliver (e.g. 0..3.7 V).
+  virtual void condition_inputs(std::span<double> u) const { (void)u; }
+
+  virtual void derivatives(const EvalContext& ctx, std::span<const double> x, std::span<double> xdot) const = 0;
+  // Row-major n x n matrix d f / d x.
+  virtual void jacobian(const EvalContext& ctx, std::span<const double> x, std::span<double> jac) const = 0;
+
+  [[nodiscard]] virtual std::span<const GuardSpec> guard_specs() const { return {}; }
+  virtual void guards(const EvalContext& ctx, std::span<const double> x, std::span<double> g) const {
+    (void)ctx, (void)x, (void)g;
+  }
+  // A guard crossed zero; may change x and the mode. Returns true if anything changed (the integrator
+  // must then restart from the new state).
+  virtual bool on_event(std::size_t guard, EvalContext& ctx, std::span<double> x, std::span<int> mode) const {
+    (void)guard, (void)ctx, (void)x, (void)mode;
+    return false;
+  }
+  // Makes a state consistent with the mode after an external edit (a tap or a hold release).
+  virtual void on_state_edited(std::span<double> x, std::span<int> mode) const { (void)x, (void)mode; }
+
+  virtual void outputs(const EvalContext& ctx, std::span<const double> x, std::span<double> y) const = 0;
+
+  // Mechanical energy in joules (for conservation checks); NaN if the model does not define one.
+  [[nodiscard]] virtual double mechanical_energy(std::span<const double> x) const = 0;
+};
+
+[[nodiscard]] std::size_t index_of_signal(std::span<const SignalSpec> specs, const std::string& name);
+
+}  // namespace hilbench

@@ -1,0 +1,53 @@
+// The command line: every wrong argument gives one line naming the problem and exit code 2.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "support/run_process.hpp"
+#include "support/temp_dir.hpp"
+
+namespace hilbench::test {
+namespace {
+
+void expect_usage_error(const std::vector<std::string>& args, const std::string& fragment) {
+  const ProcessResult r = run_hilbench(args);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+}
+
+TEST(CliErrors, UnknownSubcommand) { expect_usage_error({"fly"}, "unknown command 'fly'"); }
+TEST(CliErrors, UnknownOption) { expect_usage_error({"sim", "--speed", "3"}, "unknown option '--speed'"); }
+TEST(CliErrors, UnknownPlant) { expect_usage_error({"sim", "--plant", "segway", "--input", "x.csv"}, "unknown plant 'segway'"); }
+TEST(CliErrors, MissingFile) {
+  expect_usage_error({"sim", "--input", "/nonexistent/in.csv"}, "/nonexistent/in.csv: cannot open file");
+}
+TEST(CliErrors, MissingRequiredOption) { expect_usage_error({"sim"}, "missing required option --input"); }
+TEST(CliErrors, BadNumber) { expect_usage_error({"sim", "--input", "x.csv", "--dt", "fast"}, "--dt: expected a number"); }
+TEST(CliErrors, OptionWithoutValue) { expect_usage_error({"sim", "--input"}, "option --input needs a value"); }
+TEST(CliErrors, UnexpectedPositional) { expect_usage_error({"plants", "extra"}, "unexpected argument 'extra'"); }
+
+TEST(CliHelp, TopLevelHelpListsEveryCommand) {
+  const ProcessResult r = run_hilbench({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* c : {"sim", "plants", "fit", "bench-integrators"}) EXPECT_NE(r.out.find(c), std::string::npos) << c;
+}
+
+TEST(CliHelp, SubcommandHelpListsEveryOption) {
+  const ProcessResult r = run_hilbench({"sim", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* o : {"--plant", "--input", "--dt", "--out", "--integrator", "--help"}) {
+    EXPECT_NE(r.out.find(o), std::string::npos) << o;
+  }
+}
+
+TEST(CliPlants, ListsPresetsOnePerLine) {
+  const ProcessResult r = run_hilbench({"plants"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out.rfind("aeroshield ", 0), 0u) << r.out;
+  const ProcessResult show = run_hilbench({"plants", "--show", "aeroshield"});
+  EXPECT_NE(show.out.find("motor_tau_s"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hilbench::test

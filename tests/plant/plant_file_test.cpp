@@ -1,0 +1,127 @@
+// A bad plant file names the file, the key and what was expected; unknown keys are never ignored.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "plant/config_error.hpp"
+#include "plant/fixtures_path.hpp"
+#include "plant/plant_definition.hpp"
+#include "support/temp_dir.hpp"
+
+namespace hilbench::test {
+namespace {
+
+nlohmann::json preset_json() {
+  std::ifstream in(fixtures_dir() / "plants" / "aeroshield.json");
+  return nlohmann::json::parse(in);
+}
+
+std::string load_error(const TempDir& dir, const std::string& text) {
+  const auto file = dir.write("plant.json", text);
+  try {
+    (void)load_plant(file.string());
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(PlantFile, ShippedPresetLoads) {
+  const PlantDefinition def = load_plant("aeroshield");
+  EXPECT_EQ(def.model->model_name(), "aeroshield");
+  EXPECT_DOUBLE_EQ(def.model->parameters().get("motor_tau_s"), 0.0922);
+  EXPECT_EQ(def.protocol, "aeroshield");
+}
+
+TEST(PlantFile, SyntaxErrorNamesFileLineAndColumn) {
+  TempDir dir;
+  const std::string msg = load_error(dir, "{\n  \"model\": \"aeroshield\",\n  \"params\": {,}\n}\n");
+  EXPECT_NE(msg.find("plant.json:3:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("invalid JSON"), std::string::npos) << msg;
+}
+
+TEST(PlantFile, MissingParameterIsNamed) {
+  TempDir dir;
+  auto j = preset_json();
+  j["params"].erase("gravity_b");
+  const std::string msg = load_error(dir, j.dump());
+  EXPECT_NE(msg.find("plant.json: params.gravity_b: missing key"), std::string::npos) << msg;
+}
+
+TEST(PlantFile, MissingModelIsNamed) {
+  TempDir dir;
+  auto j = preset_json();
+  j.erase("model");
+  const std::string msg = load_error(dir, j.dump());
+  EXPECT_NE(msg.find("plant.json.model: missing key"), std::string::npos) << msg;
+}
+
+TEST(PlantFile, WrongTypeIsNamed) {
+  TempDir dir;
+  auto j = preset_json();
+  j["params"]["thrust_a"] = "23.09";
+  const std::string msg = load_error(dir, j.dump());
+  EXPECT_NE(msg.find("params.thrust_a: expected a number"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("got a string"), std::string::npos) << msg;
+}
+
+TEST(PlantFile, NegativeInertiaIsRejected) {
+  TempDir dir;
+  auto j = preset_json();
+  j["params"]["inertia_kg_m2"] = -1e-4;
+  const std::string msg = load_error(dir, j.dump());
+  EXPECT_NE(msg.find("params.inertia_kg_m2: expected >= 1e-09"), std::string::npos) << msg;
+}
+
+TEST(PlantFile, NegativeTimeConstantIsRejected) {
+  TempDir dir;
+  auto j = preset_json();
+  j["params"]["motor_tau_s"] = -0.1;
+  EXPECT_NE(load_error(dir, j.dump()).find("params.motor_tau_s: expected"), std::string::npos);
+}
+
+TEST(PlantFile, UnknownKeysAreErrors) {
+  TempDir dir;
+  auto top = preset_json();
+  top["colour"] = "red";
+  EXPECT_NE(load_error(dir, top.dump()).find("plant.json.colour: unknown key"), std::string::npos);
+  auto param = preset_json();
+  param["params"]["thrust_b"] = 1.0;
+  const std::string msg = load_error(dir, param.dump());
+  EXPECT_NE(msg.find("params.thrust_b: unknown parameter"), std::string::npos) << msg;
+  auto integ = preset_json();
+  integ["integrator"]["order"] = 3;
+  EXPECT_NE(load_error(dir, integ.dump()).find("integrator.order: unknown key"), std::string::npos);
+}
+
+TEST(PlantFile, BadIntegratorValuesAreNamed) {
+  TempDir dir;
+  auto j = preset_json();
+  j["integrator"]["method"] = "euler";
+  EXPECT_NE(load_error(dir, j.dump()).find("integrator.method: expected \"cvode\" or \"rk4\""), std::string::npos);
+  j = preset_json();
+  j["integrator"]["rtol"] = 0;
+  EXPECT_NE(load_error(dir, j.dump()).find("integrator.rtol: expected a number > 0"), std::string::npos);
+}
+
+TEST(PlantFile, UnknownModelAndPresetAreNamed) {
+  TempDir dir;
+  auto j = preset_json();
+  j["model"] = "segway";
+  EXPECT_NE(load_error(dir, j.dump()).find("unknown model \"segway\""), std::string::npos);
+  try {
+    (void)load_plant("segway");
+    FAIL() << "expected an error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown plant 'segway' (presets: aeroshield"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlantFile, TopLevelMustBeAnObject) {
+  TempDir dir;
+  EXPECT_NE(load_error(dir, "[1, 2]").find("expected a JSON object"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hilbench::test
