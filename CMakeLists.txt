@@ -35,6 +35,7 @@ find_package(Threads REQUIRED)
 set(HILBENCH_FIXTURES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 
 add_subdirectory(plant)
+add_subdirectory(protocol)
 add_subdirectory(server)
 
 include(CTest)

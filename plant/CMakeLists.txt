@@ -14,6 +14,8 @@ add_library(hilbench_plant OBJECT
   plant_simulator.cpp
   zoh_run.cpp
   models/aeroshield_model.cpp
+  sensors/as5600.cpp
+  sensors/aeroshield_angle.cpp
 )
 target_include_directories(hilbench_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(hilbench_plant PRIVATE HILBENCH_FIXTURES_DIR="${HILBENCH_FIXTURES_DIR}")

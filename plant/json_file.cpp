@@ -70,4 +70,15 @@ double require_number(const nlohmann::json& value, const std::string& where) {
   return value.get<double>();
 }
 
+double number_or(const nlohmann::json& object, const std::string& key, double fallback, double min, double max,
+                 const std::string& where) {
+  if (!object.is_object() || !object.contains(key)) return fallback;
+  const double v = require_number(object.at(key), where + "." + key);
+  if (!(v >= min && v <= max)) {
+    throw ConfigError(where + "." + key + ": expected a number in [" + std::to_string(min) + ", " + std::to_string(max) +
+                      "], got " + object.at(key).dump());
+  }
+  return v;
+}
+
 }  // namespace hilbench

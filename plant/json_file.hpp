@@ -20,5 +20,8 @@ void reject_unknown_keys(const nlohmann::json& object, const std::set<std::strin
 [[nodiscard]] std::string require_string(const nlohmann::json& object, const std::string& key,
                                          const std::string& where);
 [[nodiscard]] double require_number(const nlohmann::json& value, const std::string& where);
+// object[key] if present (a number in [min, max]), else `fallback`; ConfigError "where.key: ..." otherwise.
+[[nodiscard]] double number_or(const nlohmann::json& object, const std::string& key, double fallback, double min,
+                               double max, const std::string& where);
 
 }  // namespace hilbench

@@ -1,20 +1,36 @@
-# The server side: command line, subcommands, and (from the MCU issue on) transports and the MCU emulation.
+# The server side: command line, subcommands, MCU emulation, transports and the real-time release thread.
 add_library(hilbench_server OBJECT
   cli/options.cpp
   cli/command.cpp
   util/csv_table.cpp
   util/shared_data.cpp
   util/fit_metrics.cpp
+  mcu/jitter_spec.cpp
+  mcu/uart_lines.cpp
+  mcu/mcu_engine.cpp
+  mcu/firmware_registry.cpp
+  mcu/packet_recorder.cpp
+  devices/pwm_conversion.cpp
+  devices/aeroshield_firmware.cpp
+  realtime/realtime_thread.cpp
+  realtime/tx_scheduler.cpp
+  transport/termios_speed.cpp
+  transport/host_port.cpp
+  transport/pty_transport.cpp
+  transport/tty_transport.cpp
+  transport/tcp_transport.cpp
+  serve/serve_session.cpp
   commands/input_sequence.cpp
   commands/sim_command.cpp
   commands/plants_command.cpp
   commands/fit_command.cpp
   commands/bench_integrators.cpp
+  commands/serve_command.cpp
 )
 target_include_directories(hilbench_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(hilbench_server PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(hilbench_server PUBLIC hilbench_plant Threads::Threads)
+target_link_libraries(hilbench_server PUBLIC hilbench_plant hilbench_protocol Boost::boost Threads::Threads)
 
 add_executable(hilbench main.cpp)
-target_link_libraries(hilbench PRIVATE hilbench_server hilbench_plant)
+target_link_libraries(hilbench PRIVATE hilbench_server hilbench_plant hilbench_protocol)
 set_target_properties(hilbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,18 +1,28 @@
 include(GoogleTest)
 
-add_library(hilbench_test_support STATIC support/run_process.cpp)
+add_library(hilbench_test_support STATIC support/run_process.cpp support/serve_process.cpp support/serial_host.cpp)
 target_include_directories(hilbench_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(hilbench_test_support PRIVATE
   HILBENCH_BINARY="$<TARGET_FILE:hilbench>" HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(hilbench_test_support PUBLIC hilbench_server nlohmann_json::nlohmann_json)
 add_dependencies(hilbench_test_support hilbench)
 
 # One test executable per area; each test is registered with CTest individually.
 function(hilbench_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hilbench_server hilbench_plant hilbench_test_support GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-hilbench_test(test_plant plant/aeroshield_physics_test.cpp plant/plant_file_test.cpp plant/integrator_test.cpp)
+hilbench_test(test_plant plant/aeroshield_physics_test.cpp plant/plant_file_test.cpp plant/integrator_test.cpp plant/as5600_test.cpp)
 hilbench_test(test_cli cli/cli_errors_test.cpp cli/sim_command_test.cpp cli/ident_fit_test.cpp)
+hilbench_test(test_protocol protocol/packet_layout_test.cpp protocol/packet_codec_test.cpp)
+hilbench_test(test_mcu mcu/mcu_engine_test.cpp mcu/uart_lines_test.cpp mcu/jitter_spec_test.cpp)
+hilbench_test(test_serve serve/serve_protocol_test.cpp serve/serve_bad_input_test.cpp serve/serve_modes_test.cpp)
+
+# A host written with real pyserial (Debian's python3-serial, for the system interpreter).
+find_program(SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME PyserialHost.ExchangesPacketsOverPtyAndTcp
+         COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/pyserial_host_test.py $<TARGET_FILE:hilbench>)
+set_tests_properties(PyserialHost.ExchangesPacketsOverPtyAndTcp PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -1,0 +1,181 @@
+// load_protocol(): fixtures/protocols/NAME.json -> ProtocolSpec. Every check names the file and the JSON
+// path, because a wrong byte layout otherwise shows up only as garbage numbers on the wire.
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <limits>
+
+#include "packet_layout.hpp"
+#include "plant/config_error.hpp"
+#include "plant/fixtures_path.hpp"
+#include "plant/json_file.hpp"
+#include "plant/parameter_schema.hpp"  // json_type_name
+
+namespace hilbench {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// "got a string", or the number itself: "expected a positive integer, got a number" would not say
+// what is wrong with 24.5.
+std::string describe(const nlohmann::json& value) {
+  return value.is_number() ? value.dump() : json_type_name(value);
+}
+
+// A strictly positive JSON integer (24.0 is rejected: sizes and baud rates are counts, and a fraction
+// there is a typo, not a rounding question).
+std::uint64_t require_positive_integer(const nlohmann::json& object, const std::string& key,
+                                       const std::string& where, std::uint64_t max) {
+  const auto& value = require_key(object, key, where);
+  if (!value.is_number_unsigned() || value.get<std::uint64_t>() == 0) {
+    throw ConfigError(where + "." + key + ": expected a positive integer, got " + describe(value));
+  }
+  if (value.get<std::uint64_t>() > max) {
+    throw ConfigError(where + "." + key + ": expected at most " + std::to_string(max) + ", got " + value.dump());
+  }
+  return value.get<std::uint64_t>();
+}
+
+// Field names become JSON keys, CSV columns and command-line words; keep them plain identifiers.
+bool is_identifier(const std::string& name) {
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name.front())) != 0) return false;
+  return std::all_of(name.begin(), name.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; });
+}
+
+FieldSpec parse_field(const nlohmann::json& entry, const std::string& where) {
+  if (!entry.is_object()) {
+    throw ConfigError(where + ": expected an object (name, type, unit, meaning), got " + json_type_name(entry));
+  }
+  reject_unknown_keys(entry, {"name", "type", "unit", "meaning"}, where);
+  FieldSpec spec;
+  spec.name = require_string(entry, "name", where);
+  if (!is_identifier(spec.name)) {
+    throw ConfigError(where + ".name: expected letters, digits and '_' (not starting with a digit), got \"" +
+                      spec.name + "\"");
+  }
+  const std::string type_name = require_string(entry, "type", where);
+  const auto type = parse_field_type(type_name);
+  if (!type) {
+    throw ConfigError(where + " (" + spec.name + "): unknown type \"" + type_name + "\" (known: " +
+                      known_field_types() + ")");
+  }
+  spec.type = *type;
+  // Unit and meaning are documentation (listed by the CLI); a field may legitimately have no unit.
+  if (entry.contains("unit")) spec.unit = require_string(entry, "unit", where);
+  if (entry.contains("meaning")) spec.meaning = require_string(entry, "meaning", where);
+  return spec;
+}
+
+PacketLayout parse_layout(const nlohmann::json& root, const std::string& key, const std::string& file,
+                          const std::string& protocol_name) {
+  const nlohmann::json& object = require_key(root, key, file);
+  const std::string where = file + ": " + key;
+  if (!object.is_object()) {
+    throw ConfigError(where + ": expected an object (endianness, size, fields), got " + json_type_name(object));
+  }
+  reject_unknown_keys(object, {"endianness", "size", "fields"}, where);
+
+  // Byte order is required, not defaulted: guessing it wrong decodes every float as garbage.
+  const std::string endianness = require_string(object, "endianness", where);
+  if (endianness != "little" && endianness != "big") {
+    throw ConfigError(where + ".endianness: expected \"little\" or \"big\", got \"" + endianness + "\"");
+  }
+  // The declared size duplicates the sum of the fields on purpose: it is the firmware's sizeof(), and
+  // checking one against the other catches a forgotten or mistyped field.
+  const std::uint64_t declared_size = require_positive_integer(object, "size", where, 1U << 16U);
+
+  const nlohmann::json& list = require_key(object, "fields", where);
+  if (!list.is_array()) throw ConfigError(where + ".fields: expected an array, got " + json_type_name(list));
+  if (list.empty()) throw ConfigError(where + ".fields: expected at least one field");
+
+  std::vector<FieldSpec> fields;
+  std::size_t sum = 0;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string field_where = where + ".fields[" + std::to_string(i) + "]";
+    FieldSpec spec = parse_field(list[i], field_where);
+    for (std::size_t j = 0; j < fields.size(); ++j) {
+      if (fields[j].name == spec.name) {
+        throw ConfigError(field_where + ": duplicate field name \"" + spec.name + "\" (also fields[" +
+                          std::to_string(j) + "])");
+      }
+    }
+    sum += field_size(spec.type);
+    fields.push_back(std::move(spec));
+  }
+  if (sum != declared_size) {
+    throw ConfigError(where + ": fields add up to " + std::to_string(sum) + " bytes but size is " +
+                      std::to_string(declared_size));
+  }
+  return PacketLayout(protocol_name + "." + key, std::move(fields), endianness == "little");
+}
+
+ProtocolSpec load_protocol_file(const fs::path& file) {
+  const nlohmann::json root = read_json_file(file);
+  const std::string where = file.string();
+  if (!root.is_object()) throw ConfigError(where + ": expected a JSON object at the top level");
+  reject_unknown_keys(root, {"name", "description", "baud", "banner", "command", "telemetry", "firmware"}, where);
+
+  ProtocolSpec spec;
+  spec.file = file;
+  spec.name = require_string(root, "name", where);
+  if (spec.name.empty()) throw ConfigError(where + ".name: expected a non-empty string");
+  if (root.contains("description")) spec.description = require_string(root, "description", where);
+  spec.baud = static_cast<long>(
+      require_positive_integer(root, "baud", where, static_cast<std::uint64_t>(std::numeric_limits<long>::max())));
+  // The banner is sent byte for byte (UTF-8 of the JSON string); "" means the MCU prints nothing.
+  spec.banner = require_string(root, "banner", where);
+  spec.command = parse_layout(root, "command", where, spec.name);
+  spec.telemetry = parse_layout(root, "telemetry", where, spec.name);
+  if (root.contains("firmware")) {
+    const nlohmann::json& firmware = root.at("firmware");
+    // Contents belong to the MCU emulation layer; only the shape is checked here.
+    if (!firmware.is_object()) {
+      throw ConfigError(where + ".firmware: expected an object, got " + json_type_name(firmware));
+    }
+    spec.firmware = firmware;
+  }
+  return spec;
+}
+
+std::string known_presets(const fs::path& dir) {
+  std::vector<std::string> names;
+  if (fs::is_directory(dir)) {
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "none" : out;
+}
+
+}  // namespace
+
+ProtocolSpec load_protocol(const std::string& name_or_path) {
+  const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
+                               (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
+  if (looks_like_path) {
+    const fs::path file(name_or_path);
+    if (!fs::exists(file)) throw ConfigError(name_or_path + ": protocol file not found");
+    return load_protocol_file(file);
+  }
+  const fs::path dir = fixtures_dir() / "protocols";
+  const fs::path file = dir / (name_or_path + ".json");
+  if (!fs::exists(file)) {
+    throw ConfigError("unknown protocol '" + name_or_path + "' (presets: " + known_presets(dir) +
+                      "; or give a path to a protocol .json)");
+  }
+  ProtocolSpec spec = load_protocol_file(file);
+  // A plant file names its protocol by preset name; a copied preset whose "name" was not updated would
+  // make listings and logs claim the wrong protocol.
+  if (spec.name != name_or_path) {
+    throw ConfigError(file.string() + ".name: \"" + spec.name + "\" does not match the file name \"" +
+                      name_or_path + "\"");
+  }
+  return spec;
+}
+
+}  // namespace hilbench

@@ -1,0 +1,110 @@
+// hilbench serve: be the device. A pty (or tty, or TCP) speaks the MCU's exact protocol, in real time
+// or in lockstep with the host.
+#include <iostream>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+
+#include "cli/command.hpp"
+#include "plant/config_error.hpp"
+#include "serve/serve_session.hpp"
+
+namespace hilbench {
+namespace {
+
+ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
+  ServeOptions s;
+  s.plant = o.get("plant");
+  if (auto v = o.find("link")) s.link = *v;
+  if (auto v = o.find("attach")) s.attach = *v;
+  if (auto v = o.find("tcp")) s.tcp = *v;
+  const int transports = (o.has("link") ? 1 : 0) + (o.has("attach") ? 1 : 0) + (o.has("tcp") ? 1 : 0);
+  if (transports > 1) throw cli::UsageError("hilbench serve: --link, --attach and --tcp are alternatives; give one");
+  const std::string baud = o.get("baud");
+  if (baud == "auto") {
+    s.baud_auto = true;
+  } else {
+    const long long b = o.get_integer("baud");
+    if (b < 300 || b > 4'000'000) throw cli::UsageError("hilbench serve: --baud: expected 300..4000000 or auto, got " + baud);
+    s.baud = static_cast<long>(b);
+  }
+  s.boot_ms = o.get_double("boot-ms");
+  if (s.boot_ms < 0) throw cli::UsageError("hilbench serve: --boot-ms must be >= 0");
+  s.reset_on_open = !o.has("no-reset-on-open");
+  const std::string clock = o.get("clock");
+  if (clock == "real") {
+    s.clock = ClockMode::real;
+  } else if (clock == "lockstep") {
+    s.clock = ClockMode::lockstep;
+  } else {
+    throw cli::UsageError("hilbench serve: --clock: expected real or lockstep, got '" + clock + "'");
+  }
+  s.ts_s = o.get_double("ts");
+  if (!(s.ts_s > 0)) throw cli::UsageError("hilbench serve: --ts must be > 0 seconds");
+  const long long seed = o.get_integer("seed");
+  if (seed < 0) throw cli::UsageError("hilbench serve: --seed must be >= 0");
+  s.seed = static_cast<std::uint64_t>(seed);
+  const long long micros = o.get_integer("micros-start");
+  if (micros < 0 || micros > 0xFFFFFFFFLL) throw cli::UsageError("hilbench serve: --micros-start: expected 0..4294967295");
+  s.micros_start_us = static_cast<std::uint32_t>(micros);
+  if (auto v = o.find("record")) s.record = *v;
+  if (auto v = o.find("i2c-us")) s.i2c_us = *v;
+  if (auto v = o.find("i2c-jitter")) s.i2c_jitter = *v;
+  if (auto v = o.find("loop-jitter")) s.loop_jitter = *v;
+  if (auto v = o.find("pwm")) s.pwm_mode = *v;
+  s.realtime = !o.has("no-realtime");
+  return s;
+}
+
+int run_serve(const cli::ParsedOptions& options) {
+  const ServeOptions serve = parse_serve_options(options);
+  boost::asio::io_context io;
+  ServeSession session(io, serve);
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code&, int) {
+    session.stop();
+    io.stop();
+  });
+  std::cout << session.start() << std::endl;  // flushed: scripts wait for this line
+  io.run();
+  session.stop();
+  // One machine-readable line of final counters; the record (if any) is complete at this point.
+  std::cout << "stopped " << session.stats_json().dump() << std::endl;
+  return 0;
+}
+
+const bool registered = cli::CommandRegistry::instance().add({
+    .name = "serve",
+    .summary = "be the device: serve the MCU protocol on a pty, tty or TCP port",
+    .synopsis = "[--plant NAME] [--link PATH | --attach TTY | --tcp HOST:PORT] [--baud N|auto] [--boot-ms MS]\n"
+                "       [--no-reset-on-open] [--clock real|lockstep] [--ts S] [--seed N] [--micros-start US]\n"
+                "       [--record FILE.csv] [--i2c-us US] [--i2c-jitter SPEC] [--loop-jitter SPEC] [--pwm saturate|avr]",
+    .description =
+        "Prints 'ready <link> -> <slave> (<plant>, <baud> baud)' when serving, then serves until SIGINT or SIGTERM.\n"
+        "Like a USB Arduino, the MCU resets when a host opens the port: boot takes --boot-ms, then the banner\n"
+        "line and one packet. Each 4-byte command is answered by one telemetry packet, with the real device's\n"
+        "timing (wire time at the baud rate, loop polling, the 546 us I2C read). In lockstep no time is waited:\n"
+        "command k is taken to arrive k*ts after the boot packet and the reply is written at once.\n"
+        "SPEC: fixed[:US] | uniform:LO:HI | normal:MEAN:SD[:LO:HI], microseconds, drawn from --seed.",
+    .options = {{"plant", "NAME", "preset name or plant JSON", "aeroshield"},
+                {"link", "PATH", "symlink to the new pty's slave (default ./<plant>.tty)", ""},
+                {"attach", "TTY", "use an existing serial device instead of a new pty", ""},
+                {"tcp", "HOST:PORT", "serve the byte stream to one TCP client at a time", ""},
+                {"baud", "N|auto", "device baud rate; auto follows the host's setting on the pty", "250000"},
+                {"boot-ms", "MS", "time from reset to the banner", "2000"},
+                {"no-reset-on-open", "", "boot once at start instead of at every host open", ""},
+                {"clock", "MODE", "real or lockstep", "real"},
+                {"ts", "S", "host sample period in lockstep", "0.02"},
+                {"seed", "N", "seed of every random draw (jitter, faults)", "1"},
+                {"micros-start", "US", "micros() at the start of setup() (test the 32-bit wrap)", "0"},
+                {"record", "FILE.csv", "one row per packet sent", ""},
+                {"i2c-us", "US", "AS5600 read duration", "546.3"},
+                {"i2c-jitter", "SPEC", "distribution of the I2C read duration", "fixed"},
+                {"loop-jitter", "SPEC", "delay from a command's last byte to the loop noticing it", "uniform:0:8"},
+                {"pwm", "MODE", "percent -> PWM: saturate (seed text) or avr (published sketch wrap-around)", "saturate"},
+                {"no-realtime", "", "do not ask for SCHED_FIFO or lock memory", ""}},
+    .run = run_serve,
+});
+
+}  // namespace
+}  // namespace hilbench

@@ -1,0 +1,82 @@
+#pragma once
+// What one device's MCU firmware does, in the terms the MCU engine schedules: the sketch's setup() steps
+// after reset, and one main-loop iteration that found a complete command. The engine owns time, the
+// UART model and the boot sequence common to every Arduino-style device; a firmware file owns the
+// device-specific behaviour (actuator mapping, sensor reads, telemetry fields) and its timing costs.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bench_time.hpp"
+#include "plant/plant_simulator.hpp"
+#include "random_source.hpp"
+
+namespace hilbench {
+
+class PacketBuffer;
+struct ProtocolSpec;
+
+// The MCU's view of the world at a given instant: the plant it is wired to, its micros() clock and the
+// device's seeded random source.
+class McuPorts {
+ public:
+  virtual ~McuPorts() = default;
+  // Advances the plant to t (never backwards) and returns it, so reads and writes happen at t.
+  virtual PlantSimulator& plant_at(BenchNs t) = 0;
+  [[nodiscard]] virtual std::uint32_t micros(BenchNs t) const = 0;
+  virtual RandomSource& rng() = 0;
+};
+
+// One loop iteration that found a command: the firmware advances `t` by each step's cost, fills the
+// telemetry packet and the values of its record columns.
+struct CycleIo {
+  BenchNs t = 0;                                   // firmware time cursor; starts at the top of loop()
+  std::span<const std::uint8_t> command;           // the raw command bytes (all zero for the boot packet)
+  bool boot_packet = false;
+  PacketBuffer* telemetry = nullptr;
+  std::vector<double> record_values;               // one per record_columns()
+  BenchNs sensor_instant = 0;                      // when the sensor sampled the plant (for the record)
+};
+
+struct SetupStep {
+  BenchNs at = 0;  // offset from the start of setup() (after the bootloader), before boot-time scaling
+  std::function<void(McuPorts&, BenchNs)> run;
+};
+
+class DeviceFirmware {
+ public:
+  virtual ~DeviceFirmware() = default;
+
+  // Extra record columns (e.g. "pwm", "theta_true_rad"), in the order of CycleIo::record_values.
+  [[nodiscard]] virtual std::vector<std::string> record_columns() const = 0;
+  // Nominal durations (before --boot-ms scaling): bootloader, and setup() up to Serial.begin.
+  [[nodiscard]] virtual BenchNs bootloader_duration() const = 0;
+  [[nodiscard]] virtual BenchNs setup_duration() const = 0;
+  [[nodiscard]] virtual std::vector<SetupStep> setup_steps() = 0;
+  // Reset line asserted: outputs go to their reset state (motor off), sketch variables are lost.
+  virtual void reset(McuPorts& ports, BenchNs t) = 0;
+  // One loop() iteration that found a command (or the unsolicited packet at the end of setup()).
+  virtual void cycle(McuPorts& ports, CycleIo& io) = 0;
+  // Extra firmware-specific state for diagnostics (control channel, record).
+  [[nodiscard]] virtual nlohmann::json state_json() const { return nlohmann::json::object(); }
+};
+
+struct FirmwareOptions {
+  std::uint64_t seed = 1;
+  std::string i2c_us;       // "" = the firmware file's nominal; else a number of microseconds
+  std::string i2c_jitter;   // "" = fixed
+  std::string pwm_mode;     // "" = saturate (the seed's text); "avr" = the published sketch's wrap-around
+};
+
+using FirmwareFactory = std::function<std::unique_ptr<DeviceFirmware>(const ProtocolSpec&, const FirmwareOptions&)>;
+
+// Firmwares register by the "kind" of their protocol file's "firmware" object.
+bool register_firmware(const std::string& kind, FirmwareFactory factory);
+[[nodiscard]] std::unique_ptr<DeviceFirmware> make_firmware(const ProtocolSpec& protocol, const FirmwareOptions& options);
+
+}  // namespace hilbench

@@ -1,0 +1,276 @@
+#include "mcu_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "plant/config_error.hpp"
+#include "plant/json_file.hpp"
+
+namespace hilbench {
+
+namespace {
+
+struct UartSettings {
+  std::size_t rx_buffer = 64;
+  std::size_t tx_buffer = 64;
+  double loop_period_us = 8.0;
+};
+
+UartSettings parse_uart(const ProtocolSpec& protocol) {
+  UartSettings s;
+  const std::string where = protocol.file.string() + ": firmware.uart";
+  if (!protocol.firmware.contains("uart")) return s;
+  const auto& uart = protocol.firmware.at("uart");
+  if (!uart.is_object()) throw ConfigError(where + ": expected an object");
+  reject_unknown_keys(uart, {"rx_buffer_size", "tx_buffer_size", "loop_period_us"}, where);
+  const auto size = [&](const char* key, std::size_t& field) {
+    if (!uart.contains(key)) return;
+    const double v = require_number(uart.at(key), where + "." + key);
+    if (v < 2 || v > 65536 || v != std::floor(v)) throw ConfigError(where + "." + key + ": expected an integer in [2, 65536]");
+    field = static_cast<std::size_t>(v);
+  };
+  size("rx_buffer_size", s.rx_buffer);
+  size("tx_buffer_size", s.tx_buffer);
+  if (uart.contains("loop_period_us")) {
+    s.loop_period_us = require_number(uart.at("loop_period_us"), where + ".loop_period_us");
+    if (s.loop_period_us < 0) throw ConfigError(where + ".loop_period_us: expected a number >= 0");
+  }
+  return s;
+}
+
+}  // namespace
+
+McuEngine::McuEngine(const ProtocolSpec& protocol, std::unique_ptr<DeviceFirmware> firmware, PlantSimulator& plant,
+                     const EngineOptions& options)
+    : telemetry_layout_(protocol.telemetry),
+      command_size_(protocol.command.size()),
+      banner_(protocol.banner.begin(), protocol.banner.end()),
+      firmware_(std::move(firmware)),
+      plant_(plant),
+      options_(options),
+      rng_(options.seed),
+      baud_(options.baud),
+      byte_time_(byte_time_ns(options.baud)),
+      rx_(parse_uart(protocol).rx_buffer),
+      tx_(parse_uart(protocol).tx_buffer),
+      record_columns_(firmware_->record_columns()),
+      telemetry_(protocol.telemetry),
+      command_(protocol.command) {
+  const UartSettings uart = parse_uart(protocol);
+  // The loop polls Serial.available() once per iteration: a command that lands just after a poll waits
+  // for the next one (seed 1.2.1), i.e. a delay uniform over one loop period.
+  poll_delay_ = options.loop_jitter.empty() ? JitterSpec::parse("uniform:0:" + std::to_string(uart.loop_period_us), 0, "loop period")
+                                            : JitterSpec::parse(options.loop_jitter, uart.loop_period_us, "--loop-jitter");
+  tx_.set_byte_time(byte_time_);
+}
+
+void McuEngine::set_baud(long baud) {
+  if (baud <= 0 || baud == baud_) return;
+  baud_ = baud;
+  byte_time_ = byte_time_ns(baud);
+  tx_.set_byte_time(byte_time_);
+}
+
+PlantSimulator& McuEngine::plant_at(BenchNs t) {
+  const double seconds = to_seconds(t);
+  if (seconds < plant_.time()) {
+    ++counters_.plant_clamps;
+  } else {
+    plant_.advance_to(seconds);
+  }
+  return plant_;
+}
+
+std::uint32_t McuEngine::micros(BenchNs t) const {
+  // 16 MHz AVR: Timer0 overflow counting gives micros() in steps of 4 µs, wrapping at 2^32.
+  const BenchNs elapsed_us = std::max<BenchNs>(0, (t - sketch_start_) / kNsPerUs);
+  const std::uint64_t value = static_cast<std::uint64_t>(options_.micros_start_us) + static_cast<std::uint64_t>(elapsed_us);
+  return static_cast<std::uint32_t>(value & 0xFFFFFFFFull) & ~std::uint32_t{3};
+}
+
+void McuEngine::schedule(BenchNs at, Event event) { events_.emplace(at, event); }
+
+std::optional<BenchNs> McuEngine::next_event_time() const {
+  if (events_.empty()) return std::nullopt;
+  return events_.begin()->first;
+}
+
+void McuEngine::power_on(BenchNs t) {
+  powered_ = true;
+  reset(t);
+}
+
+void McuEngine::host_opened(BenchNs t) {
+  // The USB-serial bridge pulses DTR when a host opens the port; the Uno's auto-reset circuit turns
+  // that into a reset. Without it (--no-reset-on-open) the MCU just keeps running.
+  if (options_.reset_on_open || !powered_) power_on(t);
+}
+
+void McuEngine::host_closed(BenchNs t) {
+  run_until(t);
+  // Nothing resets: the MCU keeps its buffers and keeps running, as the real board does.
+}
+
+void McuEngine::reset(BenchNs t) {
+  // Finish what happened before the reset, then drop everything in flight.
+  run_until(t);
+  sim_now_ = std::max(sim_now_, t);
+  ++counters_.resets;
+  events_.clear();
+  cycle_scheduled_ = false;
+  counters_.rx_discarded_reset += rx_.clear();
+  counters_.tx_lost_reset += static_cast<std::uint64_t>(std::count_if(
+      scheduled_.begin(), scheduled_.end(), [&](const ScheduledByte& b) { return b.release > t; }));
+  std::erase_if(scheduled_, [&](const ScheduledByte& b) { return b.release > t; });
+  tx_.clear(t);
+  serial_open_ = false;
+  firmware_->reset(*this, t);
+
+  // Boot timeline: bootloader, then setup() (calibration, beeps, ...), then Serial.begin. --boot-ms
+  // scales the nominal timeline so tests can boot in milliseconds without skipping a step.
+  const double nominal = static_cast<double>(firmware_->bootloader_duration() + firmware_->setup_duration());
+  const double scale = nominal > 0 ? options_.boot_ms * 1e6 / nominal : 0.0;
+  const auto scaled = [&](BenchNs d) { return static_cast<BenchNs>(std::llround(static_cast<double>(d) * scale)); };
+  sketch_start_ = t + scaled(firmware_->bootloader_duration());
+  setup_steps_ = firmware_->setup_steps();
+  for (std::size_t i = 0; i < setup_steps_.size(); ++i) {
+    schedule(sketch_start_ + scaled(setup_steps_[i].at), {Event::Kind::setup_step, i});
+  }
+  schedule(sketch_start_ + scaled(firmware_->setup_duration()), {Event::Kind::serial_begin, 0});
+}
+
+void McuEngine::run_until(BenchNs t) {
+  while (!events_.empty() && events_.begin()->first <= t) {
+    const auto node = events_.extract(events_.begin());
+    sim_now_ = std::max(sim_now_, node.key());
+    run_event(node.key(), node.mapped());
+  }
+}
+
+void McuEngine::run_event(BenchNs at, const Event& event) {
+  switch (event.kind) {
+    case Event::Kind::setup_step:
+      setup_steps_[event.step].run(*this, at);
+      break;
+    case Event::Kind::serial_begin: {
+      // Serial.begin, then the sketch drains whatever arrived before, prints the banner and sends one
+      // unsolicited packet.
+      serial_open_ = true;
+      counters_.rx_discarded_boot += rx_.clear();
+      lockstep_bytes_ = 0;
+      lockstep_origin_ = at;
+      BenchNs t = tx_.write(banner_, at, scheduled_);
+      run_cycle(t, true);
+      break;
+    }
+    case Event::Kind::loop_cycle:
+      cycle_scheduled_ = false;
+      run_cycle(at, false);
+      maybe_schedule_cycle();
+      break;
+  }
+}
+
+void McuEngine::maybe_schedule_cycle() {
+  if (cycle_scheduled_ || !serial_open_ || rx_.available() < command_size_) return;
+  const BenchNs complete = rx_.peek(command_size_ - 1).arrival;
+  const BenchNs poll = complete + from_us(poll_delay_.draw_us(rng_));
+  schedule(std::max(poll, mcu_free_at_), {Event::Kind::loop_cycle, 0});
+  cycle_scheduled_ = true;
+}
+
+void McuEngine::run_cycle(BenchNs t_poll, bool boot_packet) {
+  CycleIo io;
+  io.t = t_poll;
+  io.boot_packet = boot_packet;
+  io.telemetry = &telemetry_;
+  std::vector<std::uint8_t> command(command_size_, 0);
+  auto record = std::make_shared<PacketRecord>();
+  if (!boot_packet) {
+    taken_.clear();
+    rx_.take(command_size_, taken_);
+    for (std::size_t i = 0; i < taken_.size(); ++i) command[i] = taken_[i].value;
+    ++counters_.commands;
+    // A host writes whole commands; one that starts inside a write, or spans two, suggests a stray or
+    // lost byte has shifted the framing (the firmware itself cannot know).
+    if (taken_.front().chunk_offset % command_size_ != 0 || taken_.front().chunk != taken_.back().chunk) {
+      ++counters_.framing_suspect;
+    }
+    command_.assign(command);
+    for (std::size_t i = 0; i < command_.layout().fields().size(); ++i) {
+      if (!std::isfinite(command_.get_number(i))) {
+        ++counters_.nonfinite_commands;
+        break;
+      }
+    }
+    record->command = command;
+    record->command_arrival_model = taken_.back().arrival;
+    record->command_seen_wall = taken_.back().seen_wall;
+    last_command_ = command;
+  }
+  io.command = command;
+  telemetry_.clear();
+  firmware_->cycle(*this, io);
+
+  mcu_free_at_ = tx_.write(telemetry_.bytes(), io.t, scheduled_);
+  sim_now_ = std::max(sim_now_, mcu_free_at_);
+  record->index = packet_index_++;
+  record->boot_packet = boot_packet;
+  record->firmware_values = std::move(io.record_values);
+  record->telemetry.assign(telemetry_.bytes().begin(), telemetry_.bytes().end());
+  record->reply_done_model = scheduled_.back().release;
+  if (boot_packet) record->command_arrival_model = t_poll;
+  scheduled_.back().completes = record;
+  last_telemetry_ = record->telemetry;
+  ++counters_.packets_built;
+}
+
+void McuEngine::deliver(const RxByte& byte) {
+  ++counters_.rx_bytes;
+  // Steps due before this byte lands (a loop iteration that empties the buffer) happen first.
+  run_until(byte.arrival);
+  if (!serial_open_) {
+    ++counters_.rx_discarded_boot;
+    return;
+  }
+  if (!rx_.deliver(byte)) {
+    ++counters_.rx_dropped_overflow;
+    return;
+  }
+  maybe_schedule_cycle();
+}
+
+void McuEngine::receive(std::span<const std::uint8_t> bytes, BenchNs seen) {
+  std::uint32_t offset = 0;
+  ++chunk_serial_;
+  for (const std::uint8_t b : bytes) {
+    const BenchNs arrival = std::max(rx_.wire_free_at, seen) + byte_time_;
+    rx_.wire_free_at = arrival;
+    deliver({b, arrival, seen, offset++, chunk_serial_});
+  }
+}
+
+void McuEngine::receive_lockstep(std::span<const std::uint8_t> bytes, BenchNs seen_wall) {
+  // The host is assumed to start command k (k = 1, 2, ...) exactly k·ts after the boot packet; bytes
+  // are grouped by count, so the same byte stream always gets the same times however the OS chunks it.
+  const BenchNs period = from_seconds(options_.lockstep_ts_s);
+  for (const std::uint8_t b : bytes) {
+    const std::uint64_t group = lockstep_bytes_ / command_size_;
+    const std::uint64_t within = lockstep_bytes_ % command_size_;
+    ++lockstep_bytes_;
+    const BenchNs start = lockstep_origin_ + static_cast<BenchNs>(group + 1) * period;
+    const BenchNs arrival = std::max(rx_.wire_free_at, start + static_cast<BenchNs>(within) * byte_time_) + byte_time_;
+    rx_.wire_free_at = arrival;
+    deliver({b, arrival, seen_wall, static_cast<std::uint32_t>(within), group});
+  }
+  run_until(std::numeric_limits<BenchNs>::max());
+}
+
+std::vector<ScheduledByte> McuEngine::take_scheduled() {
+  std::vector<ScheduledByte> out;
+  out.swap(scheduled_);
+  return out;
+}
+
+}  // namespace hilbench

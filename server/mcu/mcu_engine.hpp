@@ -1,0 +1,139 @@
+#pragma once
+// The emulated MCU: reset and boot sequence, the UART ring buffers and wire timing, the main loop that
+// acts when a whole command is buffered, micros(). Transport- and clock-agnostic: callers hand it bytes
+// with bench times and collect the bytes it sends with their release times; a real-time thread (real
+// clock) or the caller at once (lockstep) delivers them.
+//
+// Eager but causal: a loop iteration is computed as soon as the bytes it needs are known. Every later
+// host byte lands at least one byte-time after them, so nothing a host does afterwards can change that
+// iteration; the plant is advanced only to the iteration's own instants.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "device_firmware.hpp"
+#include "jitter_spec.hpp"
+#include "packet_record.hpp"
+#include "protocol/packet_codec.hpp"
+#include "protocol/packet_layout.hpp"
+#include "uart_lines.hpp"
+
+namespace hilbench {
+
+struct EngineOptions {
+  bool reset_on_open = true;
+  double boot_ms = 2000.0;
+  std::uint32_t micros_start_us = 0;  // micros() when setup() starts (to test the 32-bit wrap)
+  std::string loop_jitter;            // poll-delay spec; "" = uniform over the loop period
+  std::uint64_t seed = 1;
+  long baud = 250000;
+  double lockstep_ts_s = 0.0;         // > 0: lockstep, the host sends a command every ts seconds
+};
+
+struct McuCounters {
+  std::uint64_t resets = 0;
+  std::uint64_t packets_built = 0;
+  std::uint64_t commands = 0;
+  std::uint64_t nonfinite_commands = 0;   // NaN or ±Inf received
+  std::uint64_t rx_bytes = 0;
+  std::uint64_t rx_dropped_overflow = 0;  // arrived while the 64-byte ring buffer was full
+  std::uint64_t rx_discarded_boot = 0;    // arrived before Serial.begin, or drained by it
+  std::uint64_t rx_discarded_reset = 0;   // still buffered when the MCU was reset
+  std::uint64_t tx_lost_reset = 0;        // scheduled but not yet on the wire at a reset
+  std::uint64_t framing_suspect = 0;      // commands that did not start on a 4-byte boundary of a host write
+  std::uint64_t plant_clamps = 0;         // a step asked for a plant time already passed (diagnostic)
+};
+
+class McuEngine final : private McuPorts {
+ public:
+  McuEngine(const ProtocolSpec& protocol, std::unique_ptr<DeviceFirmware> firmware, PlantSimulator& plant,
+            const EngineOptions& options);
+
+  // Power applied (--no-reset-on-open boots once) or DTR from a host opening the port.
+  void power_on(BenchNs t);
+  void host_opened(BenchNs t);
+  void host_closed(BenchNs t);
+  void reset(BenchNs t);
+
+  // Real clock: bytes read from the transport at `seen`. Lockstep: arrival times follow the host period.
+  void receive(std::span<const std::uint8_t> bytes, BenchNs seen);
+  void receive_lockstep(std::span<const std::uint8_t> bytes, BenchNs seen_wall);
+
+  // Runs every boot step and loop iteration due up to t.
+  void run_until(BenchNs t);
+  [[nodiscard]] std::optional<BenchNs> next_event_time() const;
+  // Bytes scheduled for the host since the last call, in release order.
+  [[nodiscard]] std::vector<ScheduledByte> take_scheduled();
+
+  void set_baud(long baud);
+  [[nodiscard]] long baud() const { return baud_; }
+  [[nodiscard]] bool lockstep() const { return options_.lockstep_ts_s > 0.0; }
+  [[nodiscard]] BenchNs lockstep_time() const { return sim_now_; }
+  [[nodiscard]] bool booted() const { return serial_open_; }
+  [[nodiscard]] const McuCounters& counters() const { return counters_; }
+  [[nodiscard]] const DeviceFirmware& firmware() const { return *firmware_; }
+  [[nodiscard]] DeviceFirmware& firmware() { return *firmware_; }
+  [[nodiscard]] const std::vector<std::string>& record_columns() const { return record_columns_; }
+  [[nodiscard]] const PacketLayout& telemetry_layout() const { return telemetry_layout_; }
+  [[nodiscard]] std::size_t rx_available() const { return rx_.available(); }
+  [[nodiscard]] std::vector<std::uint8_t> last_command() const { return last_command_; }
+  [[nodiscard]] const std::vector<std::uint8_t>& last_telemetry() const { return last_telemetry_; }
+
+ private:
+  // McuPorts
+  PlantSimulator& plant_at(BenchNs t) override;
+  [[nodiscard]] std::uint32_t micros(BenchNs t) const override;
+  RandomSource& rng() override { return rng_; }
+
+  struct Event {
+    enum class Kind { setup_step, serial_begin, loop_cycle } kind;
+    std::size_t step = 0;
+  };
+  void schedule(BenchNs at, Event event);
+  void run_event(BenchNs at, const Event& event);
+  void deliver(const RxByte& byte);
+  void maybe_schedule_cycle();
+  void run_cycle(BenchNs t_poll, bool boot_packet);
+
+  PacketLayout telemetry_layout_;
+  std::size_t command_size_;
+  std::vector<std::uint8_t> banner_;
+  std::unique_ptr<DeviceFirmware> firmware_;
+  PlantSimulator& plant_;
+  EngineOptions options_;
+  RandomSource rng_;
+  JitterSpec poll_delay_;
+  long baud_;
+  BenchNs byte_time_;
+  RxLine rx_;
+  TxLine tx_;
+  std::vector<SetupStep> setup_steps_;
+  std::vector<std::string> record_columns_;
+  PacketBuffer telemetry_;
+  PacketBuffer command_;  // decodes received commands for the counters
+
+  std::multimap<BenchNs, Event> events_;  // ordered by time, FIFO among equal times
+  std::vector<ScheduledByte> scheduled_;
+  McuCounters counters_;
+  BenchNs sim_now_ = 0;            // latest instant the engine has acted at
+  BenchNs sketch_start_ = 0;       // micros() counts from here
+  BenchNs mcu_free_at_ = 0;        // end of the current loop iteration
+  bool serial_open_ = false;       // Serial.begin has run since the last reset
+  bool powered_ = false;
+  bool cycle_scheduled_ = false;
+  std::uint64_t lockstep_bytes_ = 0;  // bytes since Serial.begin (lockstep arrival times)
+  BenchNs lockstep_origin_ = 0;
+  std::uint64_t chunk_serial_ = 0;
+  std::vector<std::uint8_t> last_command_;
+  std::vector<std::uint8_t> last_telemetry_;
+  std::vector<RxByte> taken_;
+  std::uint64_t packet_index_ = 0;
+};
+
+}  // namespace hilbench

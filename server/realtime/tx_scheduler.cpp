@@ -1,0 +1,126 @@
+#include "tx_scheduler.hpp"
+
+#include <algorithm>
+
+#include "mcu/packet_record.hpp"
+#include "realtime_thread.hpp"
+
+namespace hilbench {
+
+namespace {
+constexpr std::size_t kLatenessWindow = 1 << 17;
+constexpr std::int64_t kSpinNs = 80'000;  // the final stretch before a deadline is spun, not slept
+}  // namespace
+
+TxScheduler::TxScheduler(std::int64_t epoch_ns, WriteFn write, CompletedFn completed)
+    : epoch_ns_(epoch_ns), write_(std::move(write)), completed_(std::move(completed)) {
+  lateness_us_.reserve(kLatenessWindow);
+}
+
+TxScheduler::~TxScheduler() { stop(); }
+
+void TxScheduler::start(bool realtime_priority) {
+  realtime_ = realtime_priority;
+  thread_ = std::thread([this] { run(); });
+}
+
+void TxScheduler::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void TxScheduler::push(std::vector<ScheduledByte> bytes) {
+  if (bytes.empty()) return;
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& b : bytes) queue_.push_back(std::move(b));
+  }
+  wake_.notify_one();
+}
+
+std::size_t TxScheduler::drop_after(std::int64_t t_ns) {
+  std::vector<std::shared_ptr<PacketRecord>> lost;
+  std::size_t n = 0;
+  {
+    std::lock_guard lock(mutex_);
+    const auto first = std::find_if(queue_.begin(), queue_.end(), [&](const auto& b) { return b.release > t_ns; });
+    for (auto it = first; it != queue_.end(); ++it) {
+      if (it->completes) lost.push_back(it->completes);
+    }
+    n = static_cast<std::size_t>(std::distance(first, queue_.end()));
+    queue_.erase(first, queue_.end());
+  }
+  for (const auto& record : lost) completed_(record, monotonic_ns() - epoch_ns_, false);
+  return n;
+}
+
+void TxScheduler::run() {
+  if (realtime_) fifo_ = make_current_thread_realtime(20).fifo;
+  std::vector<std::uint8_t> batch;
+  std::vector<std::pair<std::shared_ptr<PacketRecord>, std::int64_t>> finished;
+  batch.reserve(256);
+  std::unique_lock lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+    if (stopping_) return;
+    const std::int64_t deadline = queue_.front().release;
+    lock.unlock();
+    sleep_until_ns(epoch_ns_ + deadline, kSpinNs);
+    lock.lock();
+    // Everything due now goes out in one write; bytes queued later than the deadline stay.
+    const std::int64_t now = monotonic_ns() - epoch_ns_;
+    batch.clear();
+    finished.clear();
+    while (!queue_.empty() && queue_.front().release <= now) {
+      batch.push_back(queue_.front().value);
+      if (queue_.front().completes) finished.emplace_back(std::move(queue_.front().completes), queue_.front().release);
+      queue_.pop_front();
+    }
+    lock.unlock();
+    std::size_t accepted = 0;
+    if (!batch.empty()) accepted = write_(batch);
+    const std::int64_t written_at = monotonic_ns() - epoch_ns_;
+    written_ += accepted;
+    refused_ += batch.size() - accepted;
+    for (const auto& [record, release] : finished) {
+      completed_(record, written_at, accepted == batch.size());
+    }
+    lock.lock();
+    for (const auto& [record, release] : finished) {
+      const double late = static_cast<double>(written_at - release) * 1e-3;
+      if (lateness_us_.size() < kLatenessWindow) {
+        lateness_us_.push_back(late);
+      } else {
+        lateness_us_[lateness_next_] = late;
+      }
+      lateness_next_ = (lateness_next_ + 1) % kLatenessWindow;
+    }
+  }
+}
+
+LatenessStats TxScheduler::lateness() const {
+  std::vector<double> v;
+  {
+    std::lock_guard lock(mutex_);
+    v = lateness_us_;
+  }
+  LatenessStats s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))]; };
+  s.count = v.size();
+  s.p50_us = at(0.5);
+  s.p99_us = at(0.99);
+  s.p999_us = at(0.999);
+  s.max_us = v.back();
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean_us = sum / static_cast<double>(v.size());
+  return s;
+}
+
+}  // namespace hilbench

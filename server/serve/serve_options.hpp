@@ -1,0 +1,30 @@
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace hilbench {
+
+enum class ClockMode { real, lockstep };
+
+struct ServeOptions {
+  std::string plant = "aeroshield";
+  std::string link;          // pty symlink; default ./<plant>.tty
+  std::string attach;        // existing tty
+  std::string tcp;           // HOST:PORT
+  long baud = 250000;
+  bool baud_auto = false;
+  double boot_ms = 2000.0;
+  bool reset_on_open = true;
+  ClockMode clock = ClockMode::real;
+  double ts_s = 0.02;
+  std::uint64_t seed = 1;
+  std::uint32_t micros_start_us = 0;
+  std::string record;
+  std::string i2c_us;
+  std::string i2c_jitter;
+  std::string loop_jitter;
+  std::string pwm_mode;
+  bool realtime = true;      // try SCHED_FIFO + mlockall
+};
+
+}  // namespace hilbench

@@ -1,0 +1,196 @@
+#include "serve_session.hpp"
+
+#include <chrono>
+#include <iostream>
+#include <limits>
+
+#include "mcu/device_firmware.hpp"
+#include "realtime/realtime_thread.hpp"
+
+namespace hilbench {
+
+namespace {
+// The MCU engine runs loop iterations up to this far ahead of the wall clock, so that a reply's bytes
+// are scheduled well before their release (the first leaves ≥ 0.7 ms after a command completes).
+constexpr std::int64_t kLookaheadNs = 1'000'000;
+}  // namespace
+
+ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& options)
+    : io_(io), options_(options), event_timer_(io), epoch_ns_(monotonic_ns()) {
+  PlantDefinition definition = load_plant(options.plant);
+  plant_name_ = definition.name;
+  protocol_ = load_protocol(definition.protocol);
+  if (options_.link.empty()) options_.link = "./" + plant_name_ + ".tty";
+
+  FirmwareOptions fw;
+  fw.seed = options.seed;
+  fw.i2c_us = options.i2c_us;
+  fw.i2c_jitter = options.i2c_jitter;
+  fw.pwm_mode = options.pwm_mode;
+  auto firmware = make_firmware(protocol_, fw);
+
+  plant_ = std::make_unique<PlantSimulator>(std::move(definition.model), definition.integrator);
+  EngineOptions eo;
+  eo.reset_on_open = options.reset_on_open;
+  eo.boot_ms = options.boot_ms;
+  eo.micros_start_us = options.micros_start_us;
+  eo.loop_jitter = options.loop_jitter;
+  eo.seed = options.seed;
+  eo.baud = options.baud;
+  eo.lockstep_ts_s = options.clock == ClockMode::lockstep ? options.ts_s : 0.0;
+  engine_ = std::make_unique<McuEngine>(protocol_, std::move(firmware), *plant_, eo);
+
+  if (!options.attach.empty()) {
+    transport_ = make_tty_transport(io_, options.attach, options.baud);
+  } else if (!options.tcp.empty()) {
+    transport_ = make_tcp_transport(io_, options.tcp);
+  } else {
+    transport_ = make_pty_transport(io_, options_.link, options.baud);
+  }
+  if (!options.record.empty()) {
+    recorder_ = std::make_unique<PacketRecorder>(options.record, protocol_, engine_->record_columns(), epoch_ns_,
+                                                 options.clock == ClockMode::lockstep ? 0 : epoch_ns_);
+  }
+}
+
+ServeSession::~ServeSession() { stop(); }
+
+std::int64_t ServeSession::now_ns() const { return monotonic_ns() - epoch_ns_; }
+
+std::string ServeSession::start() {
+  if (options_.clock == ClockMode::real) {
+    if (options_.realtime) lock_process_memory();
+    scheduler_ = std::make_unique<TxScheduler>(
+        epoch_ns_, [this](std::span<const std::uint8_t> bytes) { return transport_->write(bytes); },
+        [this](const std::shared_ptr<PacketRecord>& r, std::int64_t at, bool delivered) { on_packet_done(r, at, delivered); });
+    scheduler_->start(options_.realtime);
+  }
+  {
+    std::lock_guard lock(mutex_);
+    // The board is powered (USB) before any host opens it; it boots now and resets on each open.
+    engine_->power_on(options_.clock == ClockMode::lockstep ? 0 : now_ns());
+    pump();
+  }
+  transport_->start({[this](std::int64_t t) { on_opened(t); }, [this](std::int64_t t) { on_closed(t); },
+                     [this](std::span<const std::uint8_t> b, std::int64_t t) { on_received(b, t); }});
+  const long baud = options_.baud_auto ? engine_->baud() : options_.baud;
+  return "ready " + transport_->describe() + " (" + plant_name_ + ", " + (options_.baud_auto ? "auto, " : "") +
+         std::to_string(baud) + " baud)";
+}
+
+void ServeSession::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  boost::system::error_code ignored;
+  event_timer_.cancel();
+  if (transport_) transport_->stop();
+  if (scheduler_) scheduler_->stop();
+}
+
+nlohmann::json ServeSession::stats_json() {
+  std::lock_guard lock(mutex_);
+  const McuCounters& c = engine_->counters();
+  nlohmann::json j = {{"packets_sent", packets_sent_.load()},
+                      {"packets_built", c.packets_built},
+                      {"record_rows", recorder_ ? recorder_->rows() : 0},
+                      {"resets", c.resets},
+                      {"commands", c.commands},
+                      {"nonfinite_commands", c.nonfinite_commands},
+                      {"rx_bytes", c.rx_bytes},
+                      {"rx_dropped_overflow", c.rx_dropped_overflow},
+                      {"rx_discarded_boot", c.rx_discarded_boot},
+                      {"rx_discarded_reset", c.rx_discarded_reset},
+                      {"tx_lost_reset", c.tx_lost_reset},
+                      {"tx_refused_by_host", tx_refused_.load() + (scheduler_ ? scheduler_->bytes_refused() : 0)},
+                      {"framing_suspect", c.framing_suspect},
+                      {"rx_buffered", engine_->rx_available()},
+                      {"baud", engine_->baud()}};
+  if (scheduler_) {
+    const LatenessStats l = scheduler_->lateness();
+    j["last_byte_lateness_us"] = {{"count", l.count}, {"p50", l.p50_us}, {"p99", l.p99_us}, {"p999", l.p999_us}, {"max", l.max_us}};
+    j["realtime_priority"] = scheduler_->realtime_granted();
+  }
+  return j;
+}
+
+void ServeSession::follow_host_baud() {
+  const auto host = transport_->host_baud();
+  if (!host || *host <= 0) return;
+  if (options_.baud_auto) {
+    engine_->set_baud(*host);
+  } else if (*host != options_.baud && !warned_baud_) {
+    warned_baud_ = true;
+    std::cerr << "hilbench serve: warning: the host set " << *host << " baud but the device runs at " << options_.baud
+              << " (a real UART would see garbage; use --baud auto to follow the host)" << std::endl;
+  }
+}
+
+void ServeSession::on_opened(std::int64_t mono) {
+  std::lock_guard lock(mutex_);
+  const std::int64_t t = options_.clock == ClockMode::lockstep ? engine_->lockstep_time() : mono - epoch_ns_;
+  if (scheduler_ && transport_->sees_open() && options_.reset_on_open) scheduler_->drop_after(t);
+  if (transport_->sees_open()) engine_->host_opened(t);
+  follow_host_baud();
+  pump();
+}
+
+void ServeSession::on_closed(std::int64_t mono) {
+  std::lock_guard lock(mutex_);
+  const std::int64_t t = options_.clock == ClockMode::lockstep ? engine_->lockstep_time() : mono - epoch_ns_;
+  engine_->host_closed(t);
+  pump();
+}
+
+void ServeSession::on_received(std::span<const std::uint8_t> bytes, std::int64_t mono) {
+  std::lock_guard lock(mutex_);
+  follow_host_baud();
+  if (options_.clock == ClockMode::lockstep) {
+    engine_->receive_lockstep(bytes, mono - epoch_ns_);
+  } else {
+    engine_->receive(bytes, mono - epoch_ns_);
+  }
+  pump();
+}
+
+void ServeSession::pump() {
+  if (options_.clock == ClockMode::lockstep) {
+    // No waiting: everything the bytes caused happens now, and its output is written at once.
+    engine_->run_until(std::numeric_limits<std::int64_t>::max());
+    auto bytes = engine_->take_scheduled();
+    if (bytes.empty()) return;
+    std::vector<std::uint8_t> out;
+    out.reserve(bytes.size());
+    for (const auto& b : bytes) out.push_back(b.value);
+    const std::size_t accepted = transport_->write(out);
+    tx_refused_ += out.size() - accepted;
+    const std::int64_t at = now_ns();
+    for (const auto& b : bytes) {
+      if (b.completes) on_packet_done(b.completes, at, accepted == out.size());
+    }
+    return;
+  }
+  engine_->run_until(now_ns() + kLookaheadNs);
+  scheduler_->push(engine_->take_scheduled());
+  arm_timer();
+}
+
+void ServeSession::arm_timer() {
+  const auto next = engine_->next_event_time();
+  if (!next) return;
+  const std::int64_t wake_bench = *next - kLookaheadNs;
+  const auto wake = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(epoch_ns_ + wake_bench));
+  event_timer_.expires_at(wake);
+  event_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec) return;
+    std::lock_guard lock(mutex_);
+    pump();
+  });
+}
+
+void ServeSession::on_packet_done(const std::shared_ptr<PacketRecord>& record, std::int64_t actual_ns, bool delivered) {
+  record->reply_done_wall = actual_ns;
+  if (delivered) ++packets_sent_;
+  if (recorder_) recorder_->write(*record, delivered);
+}
+
+}  // namespace hilbench

@@ -1,0 +1,66 @@
+#pragma once
+// One running emulated device: plant, MCU engine, transport, TX scheduler, recorder, on one Boost.Asio
+// io_context (the I/O thread) plus the real-time release thread.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "mcu/mcu_engine.hpp"
+#include "mcu/packet_recorder.hpp"
+#include "plant/plant_definition.hpp"
+#include "protocol/packet_layout.hpp"
+#include "realtime/tx_scheduler.hpp"
+#include "serve_options.hpp"
+#include "transport/serial_transport.hpp"
+
+namespace hilbench {
+
+class ServeSession {
+ public:
+  ServeSession(boost::asio::io_context& io, const ServeOptions& options);
+  ~ServeSession();
+
+  // Starts serving; returns the ready line (without newline).
+  std::string start();
+  void stop();
+
+  [[nodiscard]] std::int64_t now_ns() const;  // bench time
+  // Counters and timing statistics (printed at exit; the control channel serves them live).
+  [[nodiscard]] nlohmann::json stats_json();
+  [[nodiscard]] std::uint64_t packets_sent() const { return packets_sent_.load(); }
+
+ private:
+  void on_opened(std::int64_t mono);
+  void on_closed(std::int64_t mono);
+  void on_received(std::span<const std::uint8_t> bytes, std::int64_t mono);
+  void pump();           // hand scheduled bytes on; arm the event timer (caller holds mutex_)
+  void arm_timer();
+  void on_packet_done(const std::shared_ptr<PacketRecord>& record, std::int64_t actual_ns, bool delivered);
+  void follow_host_baud();
+
+  boost::asio::io_context& io_;
+  ServeOptions options_;
+  std::string plant_name_;
+  ProtocolSpec protocol_;
+  std::unique_ptr<PlantSimulator> plant_;
+  std::unique_ptr<McuEngine> engine_;
+  std::unique_ptr<SerialTransport> transport_;
+  std::unique_ptr<TxScheduler> scheduler_;
+  std::unique_ptr<PacketRecorder> recorder_;
+  boost::asio::steady_timer event_timer_;
+  std::int64_t epoch_ns_;
+  std::recursive_mutex mutex_;  // engine and plant; the control channel shares it
+  std::atomic<std::uint64_t> packets_sent_{0};
+  std::atomic<std::uint64_t> tx_refused_{0};
+  bool warned_baud_ = false;
+  bool stopped_ = false;
+};
+
+}  // namespace hilbench

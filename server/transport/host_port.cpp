@@ -1,0 +1,30 @@
+#include "host_port.hpp"
+
+#include <charconv>
+
+#include "plant/config_error.hpp"
+
+namespace hilbench {
+
+HostPort parse_host_port(const std::string& text, const std::string& option) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos) throw ConfigError(option + ": expected HOST:PORT, got '" + text + "'");
+  HostPort hp;
+  hp.host = text.substr(0, colon);
+  if (hp.host.empty()) hp.host = "127.0.0.1";
+  if (hp.host.size() > 2 && hp.host.front() == '[' && hp.host.back() == ']') hp.host = hp.host.substr(1, hp.host.size() - 2);
+  const std::string port = text.substr(colon + 1);
+  unsigned value = 0;
+  const auto [ptr, ec] = std::from_chars(port.data(), port.data() + port.size(), value);
+  if (ec != std::errc() || ptr != port.data() + port.size() || value > 65535) {
+    throw ConfigError(option + ": '" + port + "' is not a port number (0..65535)");
+  }
+  hp.port = static_cast<unsigned short>(value);
+  return hp;
+}
+
+bool is_loopback(const std::string& host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+}  // namespace hilbench

@@ -1,0 +1,189 @@
+// The default transport: a new pseudo-terminal in raw mode with a symlink to its slave. Hosts opening
+// and closing the slave are observed with inotify on the slave's device node (IN_OPEN / IN_CLOSE_*),
+// which catches even a close immediately followed by a reopen: each open resets the MCU like a USB
+// Arduino's DTR line. (The master's hang-up condition alone misses a quick reopen.)
+#include <fcntl.h>
+#include <sys/inotify.h>
+#include <stdlib.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <cstring>
+#include <mutex>
+#include <optional>
+#include <system_error>
+
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "plant/config_error.hpp"
+#include "realtime/realtime_thread.hpp"
+#include "serial_transport.hpp"
+#include "termios_speed.hpp"
+
+namespace hilbench {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class PtyTransport final : public SerialTransport {
+ public:
+  PtyTransport(boost::asio::io_context& io, std::string link, long baud)
+      : link_(std::move(link)), descriptor_(io), watch_(io) {
+    notify_.emplace(io);
+    const int fd = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (fd < 0 || grantpt(fd) != 0 || unlockpt(fd) != 0) {
+      if (fd >= 0) ::close(fd);
+      throw std::system_error(errno, std::generic_category(), "cannot create a pseudo-terminal");
+    }
+    descriptor_.assign(fd);
+    slave_ = ptsname(fd);
+    // Raw, 8N1, at the device's baud, so a host that does not configure the port (cat, a C program)
+    // sees exactly the bytes sent, with no echo and no CR/LF translation.
+    if (!configure_raw(fd, baud)) throw std::system_error(errno, std::generic_category(), "cannot configure " + slave_);
+    const int notify = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+    if (notify < 0 || inotify_add_watch(notify, slave_.c_str(), IN_OPEN | IN_CLOSE_WRITE | IN_CLOSE_NOWRITE) < 0) {
+      if (notify >= 0) ::close(notify);
+      throw std::system_error(errno, std::generic_category(), "cannot watch " + slave_ + " with inotify");
+    }
+    notify_->assign(notify);
+    make_link();
+  }
+
+  ~PtyTransport() override { stop(); }
+
+  void start(TransportHandlers handlers) override {
+    handlers_ = std::move(handlers);
+    watch_opens();
+  }
+
+  std::size_t write(std::span<const std::uint8_t> bytes) override {
+    std::lock_guard lock(write_mutex_);
+    if (!connected_ || stopped_) return 0;
+    const ssize_t n = ::write(descriptor_.native_handle(), bytes.data(), bytes.size());
+    return n > 0 ? static_cast<std::size_t>(n) : 0;  // EAGAIN: the host is not reading; the bytes are lost
+  }
+
+  [[nodiscard]] bool connected() const override { return connected_; }
+  [[nodiscard]] std::optional<long> host_baud() const override {
+    return read_line_speed(const_cast<boost::asio::posix::stream_descriptor&>(descriptor_).native_handle());
+  }
+  [[nodiscard]] std::string describe() const override { return link_ + " -> " + slave_; }
+  [[nodiscard]] bool sees_open() const override { return true; }
+
+  void stop() override {
+    {
+      std::lock_guard lock(write_mutex_);
+      if (stopped_) return;
+      stopped_ = true;
+      connected_ = false;
+    }
+    boost::system::error_code ignored;
+    watch_.cancel();
+    notify_->cancel(ignored);
+    notify_->close(ignored);
+    descriptor_.cancel(ignored);
+    descriptor_.close(ignored);
+    std::error_code ec;
+    if (fs::is_symlink(fs::symlink_status(link_, ec))) fs::remove(link_, ec);
+  }
+
+ private:
+  void make_link() {
+    std::error_code ec;
+    const auto status = fs::symlink_status(link_, ec);
+    if (fs::exists(status) || fs::is_symlink(status)) {
+      // A stale link from an earlier run is replaced; anything else is the user's file.
+      if (!fs::is_symlink(status)) throw ConfigError("--link " + link_ + ": exists and is not a symlink; not replacing it");
+      fs::remove(link_, ec);
+    }
+    fs::create_symlink(slave_, link_, ec);
+    if (ec) throw ConfigError("--link " + link_ + ": cannot create symlink: " + ec.message());
+  }
+
+  void watch_opens() {
+    notify_->async_read_some(boost::asio::buffer(events_), [this](const boost::system::error_code& ec, std::size_t n) {
+      if (ec || stopped_) return;
+      const std::int64_t now = monotonic_ns();
+      for (std::size_t at = 0; at + sizeof(inotify_event) <= n;) {
+        inotify_event event{};
+        std::memcpy(&event, events_.data() + at, sizeof event);
+        at += sizeof(inotify_event) + event.len;
+        if ((event.mask & IN_OPEN) != 0) {
+          if (opens_++ == 0) host_arrived(now);
+        } else if ((event.mask & (IN_CLOSE_WRITE | IN_CLOSE_NOWRITE)) != 0 && opens_ > 0) {
+          if (--opens_ == 0) host_left(now);
+        }
+      }
+      watch_opens();
+    });
+  }
+
+  void host_arrived(std::int64_t now) {
+    // Stale bytes written while nobody listened must not reach the new host.
+    tcflush(descriptor_.native_handle(), TCIOFLUSH);
+    {
+      std::lock_guard lock(write_mutex_);
+      connected_ = true;
+    }
+    handlers_.opened(now);
+    if (!reading_) read_more();
+  }
+
+  void host_left(std::int64_t now) {
+    {
+      std::lock_guard lock(write_mutex_);
+      connected_ = false;
+    }
+    handlers_.closed(now);
+  }
+
+  void read_more() {
+    reading_ = true;
+    descriptor_.async_read_some(boost::asio::buffer(buffer_), [this](const boost::system::error_code& ec, std::size_t n) {
+      const std::int64_t now = monotonic_ns();
+      reading_ = false;
+      if (stopped_ || ec == boost::asio::error::operation_aborted) return;
+      if (!ec && n > 0) {
+        handlers_.received(std::span<const std::uint8_t>(buffer_.data(), n), now);
+        read_more();
+        return;
+      }
+      // EIO: no process holds the slave. Reads resume when inotify reports the next open (reading a
+      // hung-up master would return EIO at once, forever).
+      if (connected_) {
+        watch_.expires_after(std::chrono::milliseconds(1));
+        watch_.async_wait([this](const boost::system::error_code& e) {
+          if (!e && !stopped_ && !reading_) read_more();
+        });
+      }
+    });
+  }
+
+  std::string link_;
+  std::string slave_;
+  boost::asio::posix::stream_descriptor descriptor_;
+  boost::asio::steady_timer watch_;
+  std::optional<boost::asio::posix::stream_descriptor> notify_;
+  std::array<char, 4096> events_{};
+  int opens_ = 0;  // open file descriptions of the slave held by other processes
+  bool reading_ = false;
+  TransportHandlers handlers_;
+  std::array<std::uint8_t, 4096> buffer_{};
+  std::mutex write_mutex_;
+  std::atomic<bool> connected_{false};
+  bool stopped_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<SerialTransport> make_pty_transport(boost::asio::io_context& io, const std::string& link, long baud) {
+  return std::make_unique<PtyTransport>(io, link, baud);
+}
+
+}  // namespace hilbench

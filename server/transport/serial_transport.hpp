@@ -1,0 +1,43 @@
+#pragma once
+// Where the device's UART bytes go: a pty we create (the default), an existing tty (--attach), or one
+// TCP client at a time (--tcp, like ser2net raw mode). Reads run on the Boost.Asio io_context; write()
+// may be called from the real-time thread and never blocks.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+
+#include <boost/asio/io_context.hpp>
+
+namespace hilbench {
+
+struct TransportHandlers {
+  std::function<void(std::int64_t mono_ns)> opened;   // a host connected (pty slave opened, TCP accept)
+  std::function<void(std::int64_t mono_ns)> closed;   // the host went away
+  // Bytes from the host, timestamped (CLOCK_MONOTONIC) as soon as the read completed.
+  std::function<void(std::span<const std::uint8_t>, std::int64_t mono_ns)> received;
+};
+
+class SerialTransport {
+ public:
+  virtual ~SerialTransport() = default;
+  virtual void start(TransportHandlers handlers) = 0;
+  // Non-blocking; returns how many bytes the host side accepted (0 when no host is connected).
+  virtual std::size_t write(std::span<const std::uint8_t> bytes) = 0;
+  [[nodiscard]] virtual bool connected() const = 0;
+  // The speed the host set on its end, where that is observable (a pty).
+  [[nodiscard]] virtual std::optional<long> host_baud() const { return std::nullopt; }
+  // "<link> -> <slave>", "socket://127.0.0.1:5000", ... for the ready line.
+  [[nodiscard]] virtual std::string describe() const = 0;
+  // Whether opening the port is observable (and so can reset the MCU, like DTR).
+  [[nodiscard]] virtual bool sees_open() const = 0;
+  virtual void stop() = 0;
+};
+
+[[nodiscard]] std::unique_ptr<SerialTransport> make_pty_transport(boost::asio::io_context& io, const std::string& link, long baud);
+[[nodiscard]] std::unique_ptr<SerialTransport> make_tty_transport(boost::asio::io_context& io, const std::string& device, long baud);
+[[nodiscard]] std::unique_ptr<SerialTransport> make_tcp_transport(boost::asio::io_context& io, const std::string& host_port);
+
+}  // namespace hilbench

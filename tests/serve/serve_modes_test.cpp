@@ -1,0 +1,204 @@
+// Lockstep determinism, recording, and the other transports (--attach on a socat pty pair, --tcp).
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "serve_fixture.hpp"
+#include "support/run_process.hpp"
+#include "util/csv_table.hpp"
+
+namespace hilbench::test {
+namespace {
+
+std::vector<std::uint8_t> lockstep_run(const TempDir& dir, const std::string& name, const std::string& seed) {
+  ServeProcess server({"--link", (dir / name).string(), "--boot-ms", "2000", "--clock", "lockstep", "--ts", "0.02", "--seed",
+                       seed, "--i2c-jitter", "normal:546.3:20", "--loop-jitter", "uniform:0:30", "--no-realtime"});
+  SerialHost host(server.link(), 250000);
+  std::vector<std::uint8_t> all;
+  const std::string banner = host.read_line();
+  all.insert(all.end(), banner.begin(), banner.end());
+  auto boot = host.read(24);
+  all.insert(all.end(), boot.begin(), boot.end());
+  for (int i = 0; i < 300; ++i) {
+    const float u = i < 150 ? 70.0f : 20.0f;
+    host.write_float(u);
+    const auto reply = host.read(24);
+    all.insert(all.end(), reply.begin(), reply.end());
+  }
+  return all;
+}
+
+TEST(ServeLockstep, SameSeedSameBytesGiveIdenticalOutput) {
+  TempDir dir;
+  const auto a = lockstep_run(dir, "a.tty", "7");
+  const auto b = lockstep_run(dir, "b.tty", "7");
+  const auto c = lockstep_run(dir, "c.tty", "8");
+  ASSERT_EQ(a.size(), 22u + 24u * 301u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c) << "a different seed draws different jitter";
+  // Simulated time follows the host period: dt = 20 ms exactly, up to the 4 µs micros() steps and the
+  // drawn loop jitter.
+  for (int i = 2; i < 300; ++i) {
+    const AeroPacket p = AeroPacket::decode(std::vector<std::uint8_t>(a.begin() + 22 + 24 * i, a.begin() + 22 + 24 * (i + 1)));
+    ASSERT_NEAR(static_cast<double>(p.dt), 20000.0, 40.0);
+  }
+  const AeroPacket last = AeroPacket::decode(std::vector<std::uint8_t>(a.end() - 24, a.end()));
+  EXPECT_GT(last.output, 1.0f) << "the 70 % phase lifted the pendulum";
+}
+
+TEST_F(ServeTest, RecordHasOneRowPerPacketAfterSigterm) {
+  start({"--record", (dir_ / "rec.csv").string()});
+  auto host = open_host();
+  open_and_boot(*host);
+  for (int i = 0; i < 250; ++i) exchange(*host, 30.0f);
+  EXPECT_EQ(server_->stop(SIGTERM), 0);
+  const CsvTable rec = read_csv(dir_ / "rec.csv");
+  const auto stats = server_->final_stats();
+  EXPECT_EQ(rec.rows.size(), stats["packets_built"].get<std::size_t>());
+  const auto boot = rec.numeric_column("boot");
+  EXPECT_EQ(std::count(boot.begin(), boot.end(), 0.0), 250);
+  // Every telemetry field is there, and the true angle at the sensor instant.
+  for (const char* col : {"rx_hex", "cmd_control", "pwm", "theta_true_rad", "omega_true_rad_s", "time", "output", "control",
+                          "potentiometer", "control_time", "dt", "cmd_arrival_model_s", "cmd_seen_wall_s",
+                          "reply_done_model_s", "reply_done_wall_s"}) {
+    EXPECT_NO_THROW((void)rec.column(col)) << col;
+  }
+  EXPECT_EQ(rec.rows.back()[rec.column("rx_hex")], "0000f041");
+  // A reply is never handed over before its modelled completion.
+  const auto model = rec.numeric_column("reply_done_model_s");
+  const auto wall = rec.numeric_column("reply_done_wall_s");
+  for (std::size_t i = 2; i < model.size(); ++i) ASSERT_GE(wall[i], model[i] - 1e-9) << i;
+}
+
+TEST_F(ServeTest, RecordSurvivesSigint) {
+  start({"--record", (dir_ / "rec.csv").string()});
+  auto host = open_host();
+  open_and_boot(*host);
+  for (int i = 0; i < 20; ++i) exchange(*host, 30.0f);
+  EXPECT_EQ(server_->stop(SIGINT), 0);
+  const CsvTable rec = read_csv(dir_ / "rec.csv");
+  EXPECT_EQ(rec.rows.size(), server_->final_stats()["packets_built"].get<std::size_t>());
+  const auto boot = rec.numeric_column("boot");
+  EXPECT_EQ(std::count(boot.begin(), boot.end(), 0.0), 20);
+}
+
+// socat linking two ptys: hilbench attaches to one end, the host opens the other. Killed on scope exit.
+class SocatPair {
+ public:
+  SocatPair(const std::string& a, const std::string& b) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      execlp("socat", "socat", ("pty,raw,echo=0,link=" + a).c_str(), ("pty,raw,echo=0,link=" + b).c_str(), nullptr);
+      _exit(127);
+    }
+    for (int i = 0; i < 300 && !(std::filesystem::exists(a) && std::filesystem::exists(b)); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  ~SocatPair() {
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+  }
+  SocatPair(const SocatPair&) = delete;
+  SocatPair& operator=(const SocatPair&) = delete;
+
+ private:
+  pid_t pid_ = -1;
+};
+
+TEST(ServeAttach, ServesAnExistingTtyFromASocatPtyPair) {
+  TempDir dir;
+  const auto a = (dir / "device").string(), b = (dir / "host").string();
+  SocatPair socat(a, b);
+  ASSERT_TRUE(std::filesystem::exists(a) && std::filesystem::exists(b)) << "socat did not create its ptys";
+  SerialHost host(b, 250000);  // open first: --attach cannot see the open, so it boots at start
+  ServeProcess server({"--attach", a, "--boot-ms", "50", "--no-realtime"});
+  EXPECT_NE(server.ready_line().find(a), std::string::npos);
+  open_and_boot(host);
+  for (int i = 0; i < 20; ++i) {
+    host.write_float(12.5f);
+    EXPECT_EQ(AeroPacket::decode(host.read(24)).control, 12.5f);
+  }
+  EXPECT_EQ(server.stop(), 0);
+}
+
+TEST(ServeTcp, OneClientAtATimeWithResetOnConnect) {
+  ServeProcess server({"--tcp", "127.0.0.1:0", "--boot-ms", "50", "--no-realtime"});
+  // "ready socket://127.0.0.1:PORT -> tcp (...)"
+  const std::string link = server.link();
+  ASSERT_EQ(link.rfind("socket://127.0.0.1:", 0), 0u) << link;
+  const int port = std::stoi(link.substr(link.rfind(':') + 1));
+  ASSERT_GT(port, 0);
+  const auto connect_client = [&] {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return -1;
+    return fd;
+  };
+  const auto read_n = [](int fd, std::size_t n) {
+    std::string out;
+    char buffer[256];
+    while (out.size() < n) {
+      timeval tv{5, 0};
+      setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+      const ssize_t got = recv(fd, buffer, std::min(sizeof buffer, n - out.size()), 0);
+      if (got <= 0) break;
+      out.append(buffer, static_cast<std::size_t>(got));
+    }
+    return out;
+  };
+  for (int round = 0; round < 2; ++round) {
+    const int fd = connect_client();
+    ASSERT_GE(fd, 0);
+    EXPECT_EQ(read_n(fd, 22), "--- MCU starting ---\r\n");
+    EXPECT_EQ(read_n(fd, 24).size(), 24u);
+    if (round == 0) {
+      const int second = connect_client();  // refused while the first is connected: closed at once
+      char c;
+      EXPECT_EQ(recv(second, &c, 1, 0), 0);
+      close(second);
+    }
+    const float u = 33.0f;
+    send(fd, &u, 4, 0);
+    const std::string reply = read_n(fd, 24);
+    ASSERT_EQ(reply.size(), 24u);
+    float echo = 0;
+    std::memcpy(&echo, reply.data() + 8, 4);
+    EXPECT_EQ(echo, 33.0f);
+    close(fd);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(server.stop(), 0);
+}
+
+TEST(ServeCli, BadOptionsAreOneLineErrors) {
+  for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"serve", "--clock", "fast"}, "--clock: expected real or lockstep"},
+           {{"serve", "--baud", "12"}, "--baud: expected 300..4000000 or auto"},
+           {{"serve", "--i2c-jitter", "gauss:1"}, "--i2c-jitter: 'gauss:1': unknown kind 'gauss'"},
+           {{"serve", "--loop-jitter", "uniform:5"}, "--loop-jitter: 'uniform:5': uniform takes LO:HI"},
+           {{"serve", "--plant", "segway"}, "unknown plant 'segway'"},
+           {{"serve", "--link", "/", "--boot-ms", "1"}, "--link /: exists and is not a symlink"},
+           {{"serve", "--attach", "/nonexistent/tty"}, "--attach /nonexistent/tty"},
+           {{"serve", "--tcp", "127.0.0.1:99999"}, "--tcp: '99999' is not a port number"},
+           {{"serve", "--pwm", "wrap"}, "--pwm: expected saturate or avr"}}) {
+    const ProcessResult r = run_hilbench(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace hilbench::test

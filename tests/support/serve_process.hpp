@@ -1,0 +1,39 @@
+#pragma once
+// A real `hilbench serve` child process for tests: started with arguments, waited on until its ready
+// line, stopped with a signal (SIGKILL as a last resort in the destructor, so no test leaks a server).
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace hilbench::test {
+
+class ServeProcess {
+ public:
+  explicit ServeProcess(const std::vector<std::string>& args, double ready_timeout_s = 20.0);
+  ~ServeProcess();
+  ServeProcess(const ServeProcess&) = delete;
+  ServeProcess& operator=(const ServeProcess&) = delete;
+
+  [[nodiscard]] const std::string& ready_line() const { return ready_; }
+  [[nodiscard]] const std::string& link() const { return link_; }    // first word after "ready"
+  [[nodiscard]] const std::string& slave() const { return slave_; }  // after "->"
+  // Sends `signal`, waits for exit; returns the exit code (-1 on a signal death) and keeps the output.
+  int stop(int signal = 15, double timeout_s = 20.0);
+  [[nodiscard]] const std::string& output() const { return out_; }   // stdout after the ready line
+  [[nodiscard]] const std::string& errors() const { return err_; }
+  // The JSON of the "stopped {...}" line printed at exit (after stop()).
+  [[nodiscard]] nlohmann::json final_stats() const;
+
+ private:
+  void drain(double timeout_s, bool until_exit);
+  pid_t pid_ = -1;
+  int out_fd_ = -1, err_fd_ = -1;
+  std::string ready_, link_, slave_, out_, err_, pending_;
+  bool exited_ = false;
+  int exit_code_ = -1;
+};
+
+}  // namespace hilbench::test
