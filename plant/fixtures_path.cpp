@@ -1,6 +1,9 @@
 #include "fixtures_path.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+
+#include "config_error.hpp"
 
 #ifndef HILBENCH_FIXTURES_DIR
 #error "HILBENCH_FIXTURES_DIR must be defined by the build"
@@ -11,6 +14,35 @@ namespace hilbench {
 std::filesystem::path fixtures_dir() {
   if (const char* env = std::getenv("HILBENCH_FIXTURES"); env != nullptr && *env != '\0') return env;
   return HILBENCH_FIXTURES_DIR;
+}
+
+std::vector<std::string> preset_names(const std::string& folder) {
+  std::vector<std::string> names;
+  const std::filesystem::path dir = fixtures_dir() / folder;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+FixtureFile locate_fixture(const std::string& kind, const std::string& folder, const std::string& name_or_path) {
+  const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
+                               (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
+  if (looks_like_path) {
+    const std::filesystem::path file(name_or_path);
+    if (!std::filesystem::exists(file)) throw ConfigError(name_or_path + ": " + kind + " file not found");
+    return {file, file.stem().string(), false};
+  }
+  const std::filesystem::path file = fixtures_dir() / folder / (name_or_path + ".json");
+  if (!std::filesystem::exists(file)) {
+    std::string known;
+    for (const auto& n : preset_names(folder)) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError("unknown " + kind + " '" + name_or_path + "' (presets: " + (known.empty() ? "none" : known) +
+                      "; or give a path to a " + kind + " .json)");
+  }
+  return {file, name_or_path, true};
 }
 
 }  // namespace hilbench

@@ -37,21 +37,8 @@ PlantDefinition load_plant_file(const fs::path& file, std::string name) {
 }
 
 PlantDefinition load_plant(const std::string& name_or_path) {
-  const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
-                               (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
-  if (looks_like_path) {
-    const fs::path file(name_or_path);
-    if (!fs::exists(file)) throw ConfigError(name_or_path + ": plant file not found");
-    return load_plant_file(file, file.stem().string());
-  }
-  const fs::path file = fixtures_dir() / "plants" / (name_or_path + ".json");
-  if (!fs::exists(file)) {
-    std::string known;
-    for (const auto& p : list_presets()) known += (known.empty() ? "" : ", ") + p.name;
-    throw ConfigError("unknown plant '" + name_or_path + "' (presets: " + known +
-                      "; or give a path to a plant .json)");
-  }
-  return load_plant_file(file, name_or_path);
+  const FixtureFile found = locate_fixture("plant", "plants", name_or_path);
+  return load_plant_file(found.file, found.name);
 }
 
 std::vector<PresetSummary> list_presets() {

@@ -139,35 +139,12 @@ ProtocolSpec load_protocol_file(const fs::path& file) {
   return spec;
 }
 
-std::string known_presets(const fs::path& dir) {
-  std::vector<std::string> names;
-  if (fs::is_directory(dir)) {
-    for (const auto& entry : fs::directory_iterator(dir)) {
-      if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
-    }
-  }
-  std::sort(names.begin(), names.end());
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out.empty() ? "none" : out;
-}
-
 }  // namespace
 
 ProtocolSpec load_protocol(const std::string& name_or_path) {
-  const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
-                               (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
-  if (looks_like_path) {
-    const fs::path file(name_or_path);
-    if (!fs::exists(file)) throw ConfigError(name_or_path + ": protocol file not found");
-    return load_protocol_file(file);
-  }
-  const fs::path dir = fixtures_dir() / "protocols";
-  const fs::path file = dir / (name_or_path + ".json");
-  if (!fs::exists(file)) {
-    throw ConfigError("unknown protocol '" + name_or_path + "' (presets: " + known_presets(dir) +
-                      "; or give a path to a protocol .json)");
-  }
+  const FixtureFile found = locate_fixture("protocol", "protocols", name_or_path);
+  if (!found.preset) return load_protocol_file(found.file);
+  const fs::path& file = found.file;
   ProtocolSpec spec = load_protocol_file(file);
   // A plant file names its protocol by preset name; a copied preset whose "name" was not updated would
   // make listings and logs claim the wrong protocol.

@@ -5,6 +5,7 @@ add_library(hilbench_server OBJECT
   util/csv_table.cpp
   util/shared_data.cpp
   util/fit_metrics.cpp
+  util/quantiles.cpp
   mcu/jitter_spec.cpp
   mcu/uart_lines.cpp
   mcu/mcu_engine.cpp

@@ -26,3 +26,7 @@ find_program(SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME PyserialHost.ExchangesPacketsOverPtyAndTcp
          COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/pyserial_host_test.py $<TARGET_FILE:hilbench>)
 set_tests_properties(PyserialHost.ExchangesPacketsOverPtyAndTcp PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# Benchmarks print numbers; they are built with the tests but not registered with CTest.
+add_executable(bench_timing bench/bench_timing.cpp)
+target_link_libraries(bench_timing PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support)

@@ -46,14 +46,7 @@ double max_state_error(const ZohTrajectory& a, const ZohTrajectory& b, std::size
 }
 
 int run_bench(const cli::ParsedOptions& options) {
-  std::filesystem::path record;
-  if (options.has("record")) {
-    record = options.get("record");
-  } else if (auto found = find_shared_data("aeroshield_ident.csv")) {
-    record = *found;
-  } else {
-    throw ConfigError("no --record given and ../shared/data/aeroshield_ident.csv is not beside the repository");
-  }
+  const std::filesystem::path record = record_or_shared_ident(options.find("record"));
   const std::string plant_name = options.get("plant");
   const PlantDefinition plant = load_plant(plant_name);
   const auto inputs = read_input_sequence(record, *plant.model);

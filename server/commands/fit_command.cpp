@@ -21,14 +21,7 @@ namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 int run_fit(const cli::ParsedOptions& options) {
-  std::filesystem::path record;
-  if (options.has("record")) {
-    record = options.get("record");
-  } else if (auto found = find_shared_data("aeroshield_ident.csv")) {
-    record = *found;
-  } else {
-    throw ConfigError("no --record given and ../shared/data/aeroshield_ident.csv is not beside the repository");
-  }
+  const std::filesystem::path record = record_or_shared_ident(options.find("record"));
   PlantDefinition plant = load_plant(options.get("plant"));
   if (options.has("integrator")) plant.integrator.method = parse_integrator_method(options.get("integrator"), "--integrator");
   const double dt = options.get_double("dt");

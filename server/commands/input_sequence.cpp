@@ -1,6 +1,8 @@
 #include "input_sequence.hpp"
 
+#include "plant/config_error.hpp"
 #include "util/csv_table.hpp"
+#include "util/shared_data.hpp"
 
 namespace hilbench {
 
@@ -14,6 +16,12 @@ std::vector<std::vector<double>> read_input_sequence(const std::filesystem::path
     for (std::size_t c = 0; c < specs.size(); ++c) rows[r][c] = columns[c][r];
   }
   return rows;
+}
+
+std::filesystem::path record_or_shared_ident(const std::optional<std::string>& record_option) {
+  if (record_option) return *record_option;
+  if (auto found = find_shared_data("aeroshield_ident.csv")) return *found;
+  throw ConfigError("no --record given and ../shared/data/aeroshield_ident.csv is not beside the repository");
 }
 
 }  // namespace hilbench

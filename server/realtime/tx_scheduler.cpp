@@ -9,7 +9,11 @@ namespace hilbench {
 
 namespace {
 constexpr std::size_t kLatenessWindow = 1 << 17;
-constexpr std::int64_t kSpinNs = 80'000;  // the final stretch before a deadline is spun, not slept
+// The final stretch before a deadline is spun, not slept: a clock_nanosleep wake-up in a VM often takes
+// tens of microseconds. The last byte of a packet, whose readable time the host measures, gets a longer
+// spin (it covers the whole byte gap at 115200 baud); the others only need to be no earlier than due.
+constexpr std::int64_t kSpinNs = 60'000;
+constexpr std::int64_t kLastByteSpinNs = 250'000;
 }  // namespace
 
 TxScheduler::TxScheduler(std::int64_t epoch_ns, WriteFn write, CompletedFn completed)
@@ -68,8 +72,9 @@ void TxScheduler::run() {
     wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
     if (stopping_) return;
     const std::int64_t deadline = queue_.front().release;
+    const bool completes_packet = queue_.front().completes != nullptr;
     lock.unlock();
-    sleep_until_ns(epoch_ns_ + deadline, kSpinNs);
+    sleep_until_ns(epoch_ns_ + deadline, completes_packet ? kLastByteSpinNs : kSpinNs);
     lock.lock();
     // Everything due now goes out in one write; bytes queued later than the deadline stay.
     const std::int64_t now = monotonic_ns() - epoch_ns_;
@@ -102,25 +107,9 @@ void TxScheduler::run() {
   }
 }
 
-LatenessStats TxScheduler::lateness() const {
-  std::vector<double> v;
-  {
-    std::lock_guard lock(mutex_);
-    v = lateness_us_;
-  }
-  LatenessStats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  const auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))]; };
-  s.count = v.size();
-  s.p50_us = at(0.5);
-  s.p99_us = at(0.99);
-  s.p999_us = at(0.999);
-  s.max_us = v.back();
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean_us = sum / static_cast<double>(v.size());
-  return s;
+Quantiles TxScheduler::lateness_us() const {
+  std::lock_guard lock(mutex_);
+  return summarize(lateness_us_);
 }
 
 }  // namespace hilbench

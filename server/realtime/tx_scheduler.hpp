@@ -15,13 +15,9 @@
 #include <vector>
 
 #include "mcu/uart_lines.hpp"
+#include "util/quantiles.hpp"
 
 namespace hilbench {
-
-struct LatenessStats {
-  std::uint64_t count = 0;
-  double p50_us = 0, p99_us = 0, p999_us = 0, max_us = 0, mean_us = 0;
-};
 
 class TxScheduler {
  public:
@@ -43,7 +39,7 @@ class TxScheduler {
 
   [[nodiscard]] std::uint64_t bytes_written() const { return written_.load(); }
   [[nodiscard]] std::uint64_t bytes_refused() const { return refused_.load(); }
-  [[nodiscard]] LatenessStats lateness() const;  // last byte of each packet: written − modelled
+  [[nodiscard]] Quantiles lateness_us() const;  // last byte of each packet: written − modelled
   [[nodiscard]] bool realtime_granted() const { return fifo_.load(); }
 
  private:

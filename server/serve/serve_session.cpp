@@ -59,7 +59,12 @@ std::int64_t ServeSession::now_ns() const { return monotonic_ns() - epoch_ns_; }
 
 std::string ServeSession::start() {
   if (options_.clock == ClockMode::real) {
-    if (options_.realtime) lock_process_memory();
+    if (options_.realtime) {
+      lock_process_memory();
+      // The I/O thread timestamps host bytes as they arrive: a real-time priority below the release
+      // thread's keeps its wake-up latency (and so the modelled wire start) close to the host's write.
+      make_current_thread_realtime(10);
+    }
     scheduler_ = std::make_unique<TxScheduler>(
         epoch_ns_, [this](std::span<const std::uint8_t> bytes) { return transport_->write(bytes); },
         [this](const std::shared_ptr<PacketRecord>& r, std::int64_t at, bool delivered) { on_packet_done(r, at, delivered); });
@@ -106,8 +111,8 @@ nlohmann::json ServeSession::stats_json() {
                       {"rx_buffered", engine_->rx_available()},
                       {"baud", engine_->baud()}};
   if (scheduler_) {
-    const LatenessStats l = scheduler_->lateness();
-    j["last_byte_lateness_us"] = {{"count", l.count}, {"p50", l.p50_us}, {"p99", l.p99_us}, {"p999", l.p999_us}, {"max", l.max_us}};
+    const Quantiles l = scheduler_->lateness_us();
+    j["last_byte_lateness_us"] = {{"count", l.count}, {"p50", l.p50}, {"p99", l.p99}, {"p999", l.p999}, {"max", l.max}};
     j["realtime_priority"] = scheduler_->realtime_granted();
   }
   return j;

@@ -183,6 +183,33 @@ TEST(ServeTcp, OneClientAtATimeWithResetOnConnect) {
   EXPECT_EQ(server.stop(), 0);
 }
 
+TEST_F(ServeTest, BaudAutoFollowsTheHostsSetting) {
+  start({"--baud", "auto", "--record", (dir_ / "rec.csv").string()});
+  EXPECT_NE(server_->ready_line().find("auto, 250000 baud"), std::string::npos) << server_->ready_line();
+  auto host = open_host(115200);
+  open_and_boot(*host);
+  exchange(*host, 10.0f);
+  server_->stop();
+  EXPECT_EQ(server_->final_stats()["baud"], 115200);
+  // The reply's 24 bytes took 24 x 86.8 µs on the modelled wire.
+  const CsvTable rec = read_csv(dir_ / "rec.csv");
+  const auto done = rec.numeric_column("reply_done_model_s");
+  const auto arrival = rec.numeric_column("cmd_arrival_model_s");
+  EXPECT_NEAR((done.back() - arrival.back()) * 1e6, 3155.8 - 347.2, 10.0);
+  EXPECT_EQ(server_->errors().find("warning"), std::string::npos);
+}
+
+TEST_F(ServeTest, FixedBaudWarnsOnceWhenTheHostDiffers) {
+  start();
+  auto host = open_host(115200);
+  open_and_boot(*host);
+  for (int i = 0; i < 5; ++i) exchange(*host, 10.0f);
+  server_->stop();
+  const std::string& err = server_->errors();
+  EXPECT_NE(err.find("warning: the host set 115200 baud but the device runs at 250000"), std::string::npos) << err;
+  EXPECT_EQ(err.find("warning"), err.rfind("warning")) << "once";
+}
+
 TEST(ServeCli, BadOptionsAreOneLineErrors) {
   for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"serve", "--clock", "fast"}, "--clock: expected real or lockstep"},

@@ -1,0 +1,129 @@
+// Timing benchmark of `hilbench serve` (prints numbers; not a test): for the last byte of each reply,
+// the time it became readable by the host minus its modelled arrival, and the server's own write time
+// minus the model; plus the mean host cycle (command write -> 24th byte read), at 115200 and 250000
+// baud, with and without a CPU hog on the other core. Usage: bench_timing [CYCLES] [--control-poll]
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "realtime/realtime_thread.hpp"
+#include "support/serial_host.hpp"
+#include "support/serve_process.hpp"
+#include "support/temp_dir.hpp"
+#include "util/csv_table.hpp"
+#include "util/quantiles.hpp"
+
+using namespace hilbench;
+using namespace hilbench::test;
+
+namespace {
+
+struct RunResult {
+  Quantiles host_late_us, server_late_us, cycle_ms;
+  bool realtime = false;
+};
+
+// Reads n bytes: sleeps until shortly before the reply can be complete, then spins on a non-blocking
+// read, so that the last byte's readable time is measured rather than the host's own wake-up latency
+// (a poll() wake-up takes tens of microseconds, more than the 40 µs between bytes at 250000 baud).
+// Spinning from the moment of the write would be wrong in another way: the kernel work that moves the
+// command from the pty slave to the master is queued on the writer's CPU and would wait for the spinner.
+double read_reply(int fd, std::uint8_t* out, std::size_t n, std::int64_t spin_from_ns) {
+  sleep_until_ns(spin_from_ns, 0);
+  std::size_t got = 0;
+  const std::int64_t give_up = monotonic_ns() + 1'000'000'000;
+  while (monotonic_ns() < give_up) {
+    const ssize_t r = ::read(fd, out + got, n - got);
+    if (r > 0) got += static_cast<std::size_t>(r);
+    if (got == n) return static_cast<double>(monotonic_ns()) * 1e-9;
+  }
+  return static_cast<double>(monotonic_ns()) * 1e-9;
+}
+
+RunResult run(long baud, int cycles, double period_s, bool hog) {
+  TempDir dir;
+  pid_t hog_pid = -1;
+  if (hog) {
+    hog_pid = fork();
+    if (hog_pid == 0) {
+      volatile unsigned long x = 0;
+      while (true) x = x + 1;
+    }
+  }
+  ServeProcess server({"--link", (dir / "dev.tty").string(), "--boot-ms", "100", "--baud", "auto", "--record",
+                       (dir / "rec.csv").string()});
+  SerialHost host(server.link(), baud);
+  open_and_boot(host);
+  std::vector<double> host_read_s, cycle_ms;
+  std::uint8_t reply[24];
+  const float u = 20.0f;
+  std::int64_t next = monotonic_ns();
+  // The modelled cycle without the loop-poll delay: 28 bytes of wire time plus the firmware's 721.3 µs.
+  const std::int64_t expected_cycle_ns = 28 * ((10'000'000'000LL + baud / 2) / baud) + 721'300;
+  for (int i = 0; i < cycles; ++i) {
+    next += static_cast<std::int64_t>(period_s * 1e9);
+    sleep_until_ns(next, 0);
+    const std::int64_t t0_ns = monotonic_ns();
+    const double t0 = static_cast<double>(t0_ns) * 1e-9;
+    if (::write(host.fd(), &u, 4) != 4) break;
+    const double t1 = read_reply(host.fd(), reply, 24, t0_ns + expected_cycle_ns - 250'000);
+    host_read_s.push_back(t1);
+    cycle_ms.push_back((t1 - t0) * 1e3);
+  }
+  const auto stats = [&] {
+    server.stop();
+    return server.final_stats();
+  }();
+  if (hog) {
+    kill(hog_pid, SIGKILL);
+    waitpid(hog_pid, nullptr, 0);
+  }
+  const CsvTable rec = read_csv(dir / "rec.csv");
+  const auto boot = rec.numeric_column("boot");
+  const auto model = rec.numeric_column("reply_done_model_s");
+  const auto wall = rec.numeric_column("reply_done_wall_s");
+  std::vector<double> host_late, server_late;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    if (boot[i] != 0) continue;
+    if (k < host_read_s.size()) host_late.push_back((host_read_s[k] - model[i]) * 1e6);
+    server_late.push_back((wall[i] - model[i]) * 1e6);
+    ++k;
+  }
+  RunResult r;
+  r.host_late_us = summarize(host_late);
+  r.server_late_us = summarize(server_late);
+  r.cycle_ms = summarize(cycle_ms);
+  r.realtime = stats.value("realtime_priority", false);
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int cycles = argc > 1 ? std::max(100, std::atoi(argv[1])) : 3000;
+  const double period_s = 0.005;
+  std::printf("bench_timing: %d commands per run at a %.0f ms host period; last reply byte, microseconds\n", cycles, period_s * 1e3);
+  std::printf("%-10s %7s %11s | %-32s | %-32s\n", "load", "baud", "cycle mean", "host readable - model p50/p99/p99.9/max",
+              "server write - model p50/p99/p99.9/max");
+  for (const bool hog : {false, true}) {
+    for (const long baud : {250000L, 115200L}) {
+      const RunResult r = run(baud, cycles, period_s, hog);
+      std::printf("%-10s %7ld %8.3f ms | %6.1f %6.1f %7.1f %8.1f       | %6.1f %6.1f %7.1f %8.1f   %s\n", hog ? "cpu hog" : "unloaded",
+                  baud, r.cycle_ms.mean, r.host_late_us.p50, r.host_late_us.p99, r.host_late_us.p999, r.host_late_us.max,
+                  r.server_late_us.p50, r.server_late_us.p99, r.server_late_us.p999, r.server_late_us.max,
+                  r.realtime ? "SCHED_FIFO" : "normal priority");
+      std::fflush(stdout);
+    }
+  }
+  std::printf("seed 1.2.1: mean cycle at 115200 measured 3.156 ms on the real device\n");
+  return 0;
+}
