@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
                                                       command->max_positional);
     return command->run(options);
   } catch (const hilbench::cli::UsageError& e) {
-    std::cerr << "hilbench: " << e.what() << "\n";
+    std::cerr << e.what() << "\n";  // already "hilbench SUB: ..."
     return 2;
   } catch (const hilbench::ConfigError& e) {
     std::cerr << "hilbench " << command->name << ": " << e.what() << "\n";

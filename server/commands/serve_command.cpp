@@ -61,13 +61,10 @@ int run_serve(const cli::ParsedOptions& options) {
   boost::asio::io_context io;
   ServeSession session(io, serve);
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
-  signals.async_wait([&](const boost::system::error_code&, int) {
-    session.stop();
-    io.stop();
-  });
+  signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
   std::cout << session.start() << std::endl;  // flushed: scripts wait for this line
   io.run();
-  session.stop();
+  session.stop();  // after run() has returned: it finishes pending record rows on this io_context
   // One machine-readable line of final counters; the record (if any) is complete at this point.
   std::cout << "stopped " << session.stats_json().dump() << std::endl;
   return 0;

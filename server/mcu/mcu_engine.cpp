@@ -241,13 +241,13 @@ void McuEngine::deliver(const RxByte& byte) {
   maybe_schedule_cycle();
 }
 
-void McuEngine::receive(std::span<const std::uint8_t> bytes, BenchNs seen) {
+void McuEngine::receive(std::span<const std::uint8_t> bytes, BenchNs wire_start, BenchNs seen_wall) {
   std::uint32_t offset = 0;
   ++chunk_serial_;
   for (const std::uint8_t b : bytes) {
-    const BenchNs arrival = std::max(rx_.wire_free_at, seen) + byte_time_;
+    const BenchNs arrival = std::max(rx_.wire_free_at, wire_start) + byte_time_;
     rx_.wire_free_at = arrival;
-    deliver({b, arrival, seen, offset++, chunk_serial_});
+    deliver({b, arrival, seen_wall, offset++, chunk_serial_});
   }
 }
 

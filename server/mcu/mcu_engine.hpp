@@ -61,8 +61,9 @@ class McuEngine final : private McuPorts {
   void host_closed(BenchNs t);
   void reset(BenchNs t);
 
-  // Real clock: bytes read from the transport at `seen`. Lockstep: arrival times follow the host period.
-  void receive(std::span<const std::uint8_t> bytes, BenchNs seen);
+  // Real clock: bytes read from the transport at `seen_wall`; the host's write (the start of the wire)
+  // is estimated at `wire_start`. Lockstep: arrival times follow the host period.
+  void receive(std::span<const std::uint8_t> bytes, BenchNs wire_start, BenchNs seen_wall);
   void receive_lockstep(std::span<const std::uint8_t> bytes, BenchNs seen_wall);
 
   // Runs every boot step and loop iteration due up to t.

@@ -1,6 +1,8 @@
 #include "serve_session.hpp"
 
 #include <chrono>
+
+#include <boost/asio/post.hpp>
 #include <iostream>
 #include <limits>
 
@@ -59,15 +61,18 @@ std::int64_t ServeSession::now_ns() const { return monotonic_ns() - epoch_ns_; }
 
 std::string ServeSession::start() {
   if (options_.clock == ClockMode::real) {
-    if (options_.realtime) {
-      lock_process_memory();
-      // The I/O thread timestamps host bytes as they arrive: a real-time priority below the release
-      // thread's keeps its wake-up latency (and so the modelled wire start) close to the host's write.
-      make_current_thread_realtime(10);
-    }
+    // Only the release thread gets a real-time priority. The I/O thread stays a normal thread on
+    // purpose: the kernel work that moves bytes through the pty runs as a normal-priority kworker, and a
+    // real-time I/O thread (writing record rows, integrating the plant) would delay it (measured: the
+    // host saw replies ~70 µs later).
+    if (options_.realtime) lock_process_memory();
     scheduler_ = std::make_unique<TxScheduler>(
         epoch_ns_, [this](std::span<const std::uint8_t> bytes) { return transport_->write(bytes); },
-        [this](const std::shared_ptr<PacketRecord>& r, std::int64_t at, bool delivered) { on_packet_done(r, at, delivered); });
+        [this](const std::shared_ptr<PacketRecord>& r, std::int64_t at, bool delivered) {
+          // The release thread only hands the row over: file I/O there would delay the next byte and keep
+          // the kernel's pty delivery work (queued on this CPU) from running.
+          boost::asio::post(io_, [this, r, at, delivered] { on_packet_done(r, at, delivered); });
+        });
     scheduler_->start(options_.realtime);
   }
   {
@@ -90,6 +95,10 @@ void ServeSession::stop() {
   event_timer_.cancel();
   if (transport_) transport_->stop();
   if (scheduler_) scheduler_->stop();
+  // Rows the release thread handed over but the loop has not written yet: write them now, so that the
+  // record has every packet sent before the signal.
+  io_.restart();
+  io_.poll();
 }
 
 nlohmann::json ServeSession::stats_json() {
@@ -109,7 +118,8 @@ nlohmann::json ServeSession::stats_json() {
                       {"tx_refused_by_host", tx_refused_.load() + (scheduler_ ? scheduler_->bytes_refused() : 0)},
                       {"framing_suspect", c.framing_suspect},
                       {"rx_buffered", engine_->rx_available()},
-                      {"baud", engine_->baud()}};
+                      {"baud", engine_->baud()},
+                      {"delivery_latency_us", static_cast<double>(transport_->delivery_latency_ns()) * 1e-3}};
   if (scheduler_) {
     const Quantiles l = scheduler_->lateness_us();
     j["last_byte_lateness_us"] = {{"count", l.count}, {"p50", l.p50}, {"p99", l.p99}, {"p999", l.p999}, {"max", l.max}};
@@ -152,7 +162,8 @@ void ServeSession::on_received(std::span<const std::uint8_t> bytes, std::int64_t
   if (options_.clock == ClockMode::lockstep) {
     engine_->receive_lockstep(bytes, mono - epoch_ns_);
   } else {
-    engine_->receive(bytes, mono - epoch_ns_);
+    // The host wrote these bytes about one OS delivery latency before they reached us.
+    engine_->receive(bytes, mono - epoch_ns_ - transport_->delivery_latency_ns(), mono - epoch_ns_);
   }
   pump();
 }

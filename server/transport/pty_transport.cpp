@@ -3,12 +3,15 @@
 // which catches even a close immediately followed by a reopen: each open resets the MCU like a USB
 // Arduino's DTR line. (The master's hang-up condition alone misses a quick reopen.)
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/inotify.h>
 #include <stdlib.h>
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <vector>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -46,6 +49,7 @@ class PtyTransport final : public SerialTransport {
     // Raw, 8N1, at the device's baud, so a host that does not configure the port (cat, a C program)
     // sees exactly the bytes sent, with no echo and no CR/LF translation.
     if (!configure_raw(fd, baud)) throw std::system_error(errno, std::generic_category(), "cannot configure " + slave_);
+    delivery_latency_ns_ = measure_delivery_latency();
     const int notify = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
     if (notify < 0 || inotify_add_watch(notify, slave_.c_str(), IN_OPEN | IN_CLOSE_WRITE | IN_CLOSE_NOWRITE) < 0) {
       if (notify >= 0) ::close(notify);
@@ -75,6 +79,7 @@ class PtyTransport final : public SerialTransport {
   }
   [[nodiscard]] std::string describe() const override { return link_ + " -> " + slave_; }
   [[nodiscard]] bool sees_open() const override { return true; }
+  [[nodiscard]] std::int64_t delivery_latency_ns() const override { return delivery_latency_ns_; }
 
   void stop() override {
     {
@@ -94,6 +99,33 @@ class PtyTransport final : public SerialTransport {
   }
 
  private:
+  // Median time from a write on the slave to the master being readable by a poll()-ing reader: the part
+  // of every command's delay that is the OS's, not the wire's. Measured before anyone can open the link
+  // (and before the inotify watch, so these opens are not taken for a host).
+  std::int64_t measure_delivery_latency() {
+    const int slave = ::open(slave_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (slave < 0) return 0;
+    const int master = descriptor_.native_handle();
+    std::vector<std::int64_t> samples;
+    for (int i = 0; i < 41; ++i) {
+      const std::uint8_t probe = 0x55;
+      const std::int64_t t0 = monotonic_ns();
+      if (::write(slave, &probe, 1) != 1) break;
+      pollfd p{master, POLLIN, 0};
+      if (::poll(&p, 1, 100) != 1) break;
+      std::uint8_t sink = 0;
+      while (::read(master, &sink, 1) == 1) {
+      }
+      samples.push_back(monotonic_ns() - t0);
+      ::usleep(200);
+    }
+    ::close(slave);
+    tcflush(master, TCIOFLUSH);
+    if (samples.empty()) return 0;
+    std::nth_element(samples.begin(), samples.begin() + static_cast<long>(samples.size() / 2), samples.end());
+    return samples[samples.size() / 2];
+  }
+
   void make_link() {
     std::error_code ec;
     const auto status = fs::symlink_status(link_, ec);
@@ -171,7 +203,8 @@ class PtyTransport final : public SerialTransport {
   boost::asio::steady_timer watch_;
   std::optional<boost::asio::posix::stream_descriptor> notify_;
   std::array<char, 4096> events_{};
-  int opens_ = 0;  // open file descriptions of the slave held by other processes
+  int opens_ = 0;
+  std::int64_t delivery_latency_ns_ = 0;  // open file descriptions of the slave held by other processes
   bool reading_ = false;
   TransportHandlers handlers_;
   std::array<std::uint8_t, 4096> buffer_{};

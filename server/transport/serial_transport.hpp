@@ -31,6 +31,9 @@ class SerialTransport {
   [[nodiscard]] virtual std::optional<long> host_baud() const { return std::nullopt; }
   // "<link> -> <slave>", "socket://127.0.0.1:5000", ... for the ready line.
   [[nodiscard]] virtual std::string describe() const = 0;
+  // How long the OS takes to hand a host's write to hilbench (measured at start where possible), so the
+  // modelled wire can start when the host wrote rather than when hilbench noticed.
+  [[nodiscard]] virtual std::int64_t delivery_latency_ns() const { return 0; }
   // Whether opening the port is observable (and so can reset the MCU, like DTR).
   [[nodiscard]] virtual bool sees_open() const = 0;
   virtual void stop() = 0;

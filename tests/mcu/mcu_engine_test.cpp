@@ -29,7 +29,7 @@ struct Rig {
   std::vector<ScheduledByte> command(float u, BenchNs seen) {
     std::uint8_t b[4];
     std::memcpy(b, &u, 4);
-    engine->receive(b, seen);
+    engine->receive(b, seen, seen);
     engine->run_until(std::numeric_limits<BenchNs>::max());
     return engine->take_scheduled();
   }
@@ -85,7 +85,7 @@ TEST(McuEngine, BytesBeforeSerialBeginAreDiscarded) {
   McuEngine engine(protocol, make_firmware(protocol, {}), plant, o);
   engine.power_on(0);
   const std::uint8_t junk[6] = {1, 2, 3, 4, 5, 6};
-  engine.receive(junk, 10 * kNsPerMs);
+  engine.receive(junk, 10 * kNsPerMs, 10 * kNsPerMs);
   engine.run_until(std::numeric_limits<BenchNs>::max());
   EXPECT_EQ(engine.counters().rx_discarded_boot, 6u);
   EXPECT_EQ(engine.counters().commands, 0u);
