@@ -26,6 +26,7 @@
 #include "plant/config_error.hpp"
 #include "realtime/realtime_thread.hpp"
 #include "serial_transport.hpp"
+#include "stream_read_loop.hpp"
 #include "termios_speed.hpp"
 
 namespace hilbench {
@@ -177,24 +178,18 @@ class PtyTransport final : public SerialTransport {
 
   void read_more() {
     reading_ = true;
-    descriptor_.async_read_some(boost::asio::buffer(buffer_), [this](const boost::system::error_code& ec, std::size_t n) {
-      const std::int64_t now = monotonic_ns();
-      reading_ = false;
-      if (stopped_ || ec == boost::asio::error::operation_aborted) return;
-      if (!ec && n > 0) {
-        handlers_.received(std::span<const std::uint8_t>(buffer_.data(), n), now);
-        read_more();
-        return;
-      }
-      // EIO: no process holds the slave. Reads resume when inotify reports the next open (reading a
-      // hung-up master would return EIO at once, forever).
-      if (connected_) {
-        watch_.expires_after(std::chrono::milliseconds(1));
-        watch_.async_wait([this](const boost::system::error_code& e) {
-          if (!e && !stopped_ && !reading_) read_more();
+    read_until_end(
+        descriptor_, buffer_, stopped_, [this](std::span<const std::uint8_t> bytes, std::int64_t now) { handlers_.received(bytes, now); },
+        [this](std::int64_t) {
+          // EIO: no process holds the slave. Reads resume when inotify reports the next open (reading a
+          // hung-up master would return EIO at once, forever); if a host is already back, shortly.
+          reading_ = false;
+          if (!connected_) return;
+          watch_.expires_after(std::chrono::milliseconds(1));
+          watch_.async_wait([this](const boost::system::error_code& e) {
+            if (!e && !stopped_ && !reading_) read_more();
+          });
         });
-      }
-    });
   }
 
   std::string link_;

@@ -13,6 +13,7 @@
 #include "plant/config_error.hpp"
 #include "realtime/realtime_thread.hpp"
 #include "serial_transport.hpp"
+#include "stream_read_loop.hpp"
 
 namespace hilbench {
 
@@ -88,22 +89,17 @@ class TcpTransport final : public SerialTransport {
   }
 
   void read_more() {
-    client_.async_read_some(boost::asio::buffer(buffer_), [this](const boost::system::error_code& ec, std::size_t n) {
-      const std::int64_t now = monotonic_ns();
-      if (stopped_ || ec == boost::asio::error::operation_aborted) return;
-      if (!ec && n > 0) {
-        handlers_.received(std::span<const std::uint8_t>(buffer_.data(), n), now);
-        read_more();
-        return;
-      }
-      {
-        std::lock_guard lock(mutex_);
-        connected_ = false;
-        boost::system::error_code ignored;
-        client_.close(ignored);
-      }
-      handlers_.closed(now);
-    });
+    read_until_end(
+        client_, buffer_, stopped_, [this](std::span<const std::uint8_t> bytes, std::int64_t now) { handlers_.received(bytes, now); },
+        [this](std::int64_t now) {
+          {
+            std::lock_guard lock(mutex_);
+            connected_ = false;
+            boost::system::error_code ignored;
+            client_.close(ignored);
+          }
+          handlers_.closed(now);
+        });
   }
 
   boost::asio::io_context& io_;

@@ -18,6 +18,7 @@
 #include "plant/config_error.hpp"
 #include "realtime/realtime_thread.hpp"
 #include "serial_transport.hpp"
+#include "stream_read_loop.hpp"
 #include "termios_speed.hpp"
 
 namespace hilbench {
@@ -76,23 +77,18 @@ class TtyTransport final : public SerialTransport {
   }
 
   void read_more() {
-    descriptor_.async_read_some(boost::asio::buffer(buffer_), [this](const boost::system::error_code& ec, std::size_t n) {
-      const std::int64_t now = monotonic_ns();
-      if (stopped_ || ec == boost::asio::error::operation_aborted) return;
-      if (!ec && n > 0) {
-        handlers_.received(std::span<const std::uint8_t>(buffer_.data(), n), now);
-        read_more();
-        return;
-      }
-      {
-        std::lock_guard lock(mutex_);
-        connected_ = false;
-        boost::system::error_code ignored;
-        descriptor_.close(ignored);
-      }
-      handlers_.closed(now);
-      reopen_later();
-    });
+    read_until_end(
+        descriptor_, buffer_, stopped_, [this](std::span<const std::uint8_t> bytes, std::int64_t now) { handlers_.received(bytes, now); },
+        [this](std::int64_t now) {
+          {
+            std::lock_guard lock(mutex_);
+            connected_ = false;
+            boost::system::error_code ignored;
+            descriptor_.close(ignored);
+          }
+          handlers_.closed(now);
+          reopen_later();
+        });
   }
 
   void reopen_later() {
