@@ -6,6 +6,7 @@
 // whose zero crossings (found by the integrator's root finder) are handed to on_event(), which may jump
 // x and change the discrete mode (a stopper impact, a stick/slip switch).
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -33,6 +34,13 @@ struct EvalContext {
 struct GuardSpec {
   std::string name;
   int direction = 0;
+};
+
+// What a tap on the device changes: an angular velocity state, and the inertia that turns an impulse
+// (N m s) into a change of it.
+struct TapTarget {
+  std::size_t velocity_state = 0;
+  double inertia_kg_m2 = 1.0;
 };
 
 class PlantModel {
@@ -75,6 +83,9 @@ class PlantModel {
   virtual void on_state_edited(std::span<double> x, std::span<int> mode) const { (void)x, (void)mode; }
 
   virtual void outputs(const EvalContext& ctx, std::span<const double> x, std::span<double> y) const = 0;
+
+  // The state a hand's tap changes; none for a model that cannot be tapped.
+  [[nodiscard]] virtual std::optional<TapTarget> tap_target() const { return std::nullopt; }
 
   // Mechanical energy in joules (for conservation checks); NaN if the model does not define one.
   [[nodiscard]] virtual double mechanical_energy(std::span<const double> x) const = 0;

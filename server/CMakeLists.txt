@@ -21,6 +21,7 @@ add_library(hilbench_server OBJECT
   transport/tty_transport.cpp
   transport/tcp_transport.cpp
   serve/serve_session.cpp
+  control/control_server.cpp
   commands/input_sequence.cpp
   commands/sim_command.cpp
   commands/plants_command.cpp

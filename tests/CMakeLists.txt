@@ -1,6 +1,6 @@
 include(GoogleTest)
 
-add_library(hilbench_test_support STATIC support/run_process.cpp support/serve_process.cpp support/serial_host.cpp)
+add_library(hilbench_test_support STATIC support/run_process.cpp support/serve_process.cpp support/serial_host.cpp support/control_client.cpp)
 target_include_directories(hilbench_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(hilbench_test_support PRIVATE
   HILBENCH_BINARY="$<TARGET_FILE:hilbench>" HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -19,7 +19,7 @@ hilbench_test(test_plant plant/aeroshield_physics_test.cpp plant/plant_file_test
 hilbench_test(test_cli cli/cli_errors_test.cpp cli/sim_command_test.cpp cli/ident_fit_test.cpp)
 hilbench_test(test_protocol protocol/packet_layout_test.cpp protocol/packet_codec_test.cpp)
 hilbench_test(test_mcu mcu/mcu_engine_test.cpp mcu/uart_lines_test.cpp mcu/jitter_spec_test.cpp)
-hilbench_test(test_serve serve/serve_protocol_test.cpp serve/serve_bad_input_test.cpp serve/serve_modes_test.cpp)
+hilbench_test(test_serve serve/serve_protocol_test.cpp serve/serve_bad_input_test.cpp serve/serve_modes_test.cpp serve/control_channel_test.cpp)
 
 # A host written with real pyserial (Debian's python3-serial, for the system interpreter).
 find_program(SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -53,6 +53,8 @@ ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
   if (auto v = o.find("loop-jitter")) s.loop_jitter = *v;
   if (auto v = o.find("pwm")) s.pwm_mode = *v;
   s.realtime = !o.has("no-realtime");
+  if (auto v = o.find("control")) s.control = *v;
+  if (auto v = o.find("control-token")) s.control_token = *v;
   return s;
 }
 
@@ -99,6 +101,8 @@ const bool registered = cli::CommandRegistry::instance().add({
                 {"i2c-jitter", "SPEC", "distribution of the I2C read duration", "fixed"},
                 {"loop-jitter", "SPEC", "delay from a command's last byte to the loop noticing it", "uniform:0:8"},
                 {"pwm", "MODE", "percent -> PWM: saturate (seed text) or avr (published sketch wrap-around)", "saturate"},
+                {"control", "HOST:PORT", "JSON control channel (127.0.0.1:0 picks a free port; the ready line names it)", ""},
+                {"control-token", "TOKEN", "required in every control request; needed to bind beyond loopback", ""},
                 {"no-realtime", "", "do not ask for SCHED_FIFO or lock memory", ""}},
     .run = run_serve,
 });

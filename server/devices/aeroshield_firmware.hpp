@@ -41,6 +41,12 @@ class AeroShieldFirmware final : public DeviceFirmware {
   void reset(McuPorts& ports, BenchNs t) override;
   void cycle(McuPorts& ports, CycleIo& io) override;
   [[nodiscard]] nlohmann::json state_json() const override;
+  [[nodiscard]] std::vector<ParameterSpec> board_inputs() const override {
+    return {{"pot", "%", 0.0, 100.0, "potentiometer on A3 (read through the 10-bit ADC)"}};
+  }
+  void set_board_input(const std::string& name, double value) override {
+    if (name == "pot") potentiometer_percent_ = value;
+  }
 
   void set_potentiometer_percent(double percent) { potentiometer_percent_ = percent; }
   [[nodiscard]] double potentiometer_percent() const { return potentiometer_percent_; }

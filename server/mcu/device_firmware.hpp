@@ -62,6 +62,9 @@ class DeviceFirmware {
   virtual void reset(McuPorts& ports, BenchNs t) = 0;
   // One loop() iteration that found a command (or the unsolicited packet at the end of setup()).
   virtual void cycle(McuPorts& ports, CycleIo& io) = 0;
+  // Inputs a person can change on the board (the potentiometer knob), with their ranges.
+  [[nodiscard]] virtual std::vector<ParameterSpec> board_inputs() const { return {}; }
+  virtual void set_board_input(const std::string& name, double value) { (void)name, (void)value; }
   // Extra firmware-specific state for diagnostics (control channel, record).
   [[nodiscard]] virtual nlohmann::json state_json() const { return nlohmann::json::object(); }
 };

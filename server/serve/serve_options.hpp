@@ -25,6 +25,8 @@ struct ServeOptions {
   std::string loop_jitter;
   std::string pwm_mode;
   bool realtime = true;      // try SCHED_FIFO + mlockall
+  std::string control;       // HOST:PORT of the JSON control channel; "" = off
+  std::string control_token;
 };
 
 }  // namespace hilbench

@@ -7,6 +7,9 @@
 #include <limits>
 
 #include "mcu/device_firmware.hpp"
+#include "plant/config_error.hpp"
+#include "plant/json_file.hpp"
+#include "util/csv_table.hpp"
 #include "realtime/realtime_thread.hpp"
 
 namespace hilbench {
@@ -18,7 +21,7 @@ constexpr std::int64_t kLookaheadNs = 1'000'000;
 }  // namespace
 
 ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& options)
-    : io_(io), options_(options), event_timer_(io), epoch_ns_(monotonic_ns()) {
+    : io_(io), options_(options), event_timer_(io), torque_timer_(io), epoch_ns_(monotonic_ns()) {
   PlantDefinition definition = load_plant(options.plant);
   plant_name_ = definition.name;
   protocol_ = load_protocol(definition.protocol);
@@ -48,6 +51,10 @@ ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& opti
     transport_ = make_tcp_transport(io_, options.tcp);
   } else {
     transport_ = make_pty_transport(io_, options_.link, options.baud);
+  }
+  if (!options.control.empty()) {
+    control_ = std::make_unique<ControlServer>(io_, options.control, options.control_token,
+                                               [this](const nlohmann::json& request) { return control(request); });
   }
   if (!options.record.empty()) {
     recorder_ = std::make_unique<PacketRecorder>(options.record, protocol_, engine_->record_columns(), epoch_ns_,
@@ -85,7 +92,7 @@ std::string ServeSession::start() {
                      [this](std::span<const std::uint8_t> b, std::int64_t t) { on_received(b, t); }});
   const long baud = options_.baud_auto ? engine_->baud() : options_.baud;
   return "ready " + transport_->describe() + " (" + plant_name_ + ", " + (options_.baud_auto ? "auto, " : "") +
-         std::to_string(baud) + " baud)";
+         std::to_string(baud) + " baud)" + (control_ ? " control " + control_->endpoint() : "");
 }
 
 void ServeSession::stop() {
@@ -93,6 +100,8 @@ void ServeSession::stop() {
   stopped_ = true;
   boost::system::error_code ignored;
   event_timer_.cancel();
+  torque_timer_.cancel();
+  if (control_) control_->stop();
   if (transport_) transport_->stop();
   if (scheduler_) scheduler_->stop();
   // Rows the release thread handed over but the loop has not written yet: write them now, so that the
@@ -120,12 +129,147 @@ nlohmann::json ServeSession::stats_json() {
                       {"rx_buffered", engine_->rx_available()},
                       {"baud", engine_->baud()},
                       {"delivery_latency_us", static_cast<double>(transport_->delivery_latency_ns()) * 1e-3}};
+  if (control_) {
+    j["control_requests"] = control_->requests();
+    j["control_refused"] = control_->refused();
+    j["control_errors"] = control_->errors();
+  }
   if (scheduler_) {
     const Quantiles l = scheduler_->lateness_us();
     j["last_byte_lateness_us"] = {{"count", l.count}, {"p50", l.p50}, {"p99", l.p99}, {"p999", l.p999}, {"max", l.max}};
     j["realtime_priority"] = scheduler_->realtime_granted();
   }
   return j;
+}
+
+double ServeSession::plant_now_s() {
+  // In real-clock mode the engine may already have integrated a little ahead (a reply being computed);
+  // an edit then takes effect from there. In lockstep "now" is simulated time.
+  const double now = options_.clock == ClockMode::lockstep ? to_seconds(engine_->lockstep_time()) : to_seconds(now_ns());
+  if (now > plant_->time()) plant_->advance_to(now);
+  return plant_->time();
+}
+
+nlohmann::json ServeSession::state_json() {
+  const double t = plant_now_s();
+  const PlantModel& model = plant_->model();
+  nlohmann::json plant = {{"t_s", t}};
+  const auto named = [](std::span<const SignalSpec> specs, std::span<const double> values) {
+    nlohmann::json out = nlohmann::json::object();
+    for (std::size_t i = 0; i < specs.size() && i < values.size(); ++i) out[specs[i].name] = values[i];
+    return out;
+  };
+  plant["states"] = named(model.state_specs(), plant_->state());
+  plant["inputs"] = named(model.input_specs(), plant_->inputs());
+  plant["disturbances"] = named(model.disturbance_specs(), plant_->disturbances());
+  const std::vector<double> outputs = plant_->outputs();
+  plant["outputs"] = named(model.output_specs(), outputs);
+  plant["mode"] = std::vector<int>(plant_->mode().begin(), plant_->mode().end());
+  nlohmann::json events = nlohmann::json::object();
+  for (std::size_t i = 0; i < model.guard_specs().size(); ++i) events[model.guard_specs()[i].name] = plant_->event_counts()[i];
+  plant["events"] = events;
+  plant["params"] = model.parameters().to_json();
+
+  static constexpr char hex[] = "0123456789abcdef";
+  std::string command_hex;
+  for (const std::uint8_t b : engine_->last_command()) {
+    command_hex += hex[b >> 4];
+    command_hex += hex[b & 15];
+  }
+  nlohmann::json mcu = {{"booted", engine_->booted()}, {"last_command_hex", command_hex}, {"firmware", engine_->firmware().state_json()}};
+  if (!engine_->last_telemetry().empty()) {
+    PacketBuffer telemetry(engine_->telemetry_layout());
+    telemetry.assign(engine_->last_telemetry());
+    mcu["last_telemetry"] = telemetry.to_json();
+  }
+  return {{"plant", plant}, {"mcu", mcu}, {"counters", stats_json()}};
+}
+
+nlohmann::json ServeSession::control(const nlohmann::json& request) {
+  std::lock_guard lock(mutex_);
+  const auto cmd_it = request.find("cmd");
+  if (cmd_it == request.end()) throw ConfigError("missing key 'cmd'");
+  if (!cmd_it->is_string()) throw ConfigError("cmd: expected a string, got " + json_type_name(*cmd_it));
+  const std::string cmd = cmd_it->get<std::string>();
+  const auto number = [&](const char* key, double min, double max) {
+    const auto& v = request.at(key);
+    if (!v.is_number()) throw ConfigError(cmd + "." + key + ": expected a number, got " + json_type_name(v));
+    const double x = v.get<double>();
+    if (!(x >= min && x <= max)) {
+      throw ConfigError(cmd + "." + key + ": " + format_number(x) + " is out of range [" + format_number(min) + ", " +
+                        format_number(max) + "]");
+    }
+    return x;
+  };
+  if (cmd == "state") {
+    reject_unknown_keys(request, {"cmd"}, cmd);
+    return state_json();
+  }
+  if (cmd == "set") {
+    std::set<std::string> allowed{"cmd", "params"};
+    const auto inputs = engine_->firmware().board_inputs();
+    for (const auto& in : inputs) allowed.insert(in.name);
+    reject_unknown_keys(request, allowed, cmd);
+    // Validate everything before changing anything.
+    ParameterSet trial = plant_->model().parameters();
+    if (request.contains("params")) trial.apply_json(request.at("params"), "set.params", false);
+    std::vector<std::pair<std::string, double>> board;
+    for (const auto& in : inputs) {
+      if (request.contains(in.name)) board.emplace_back(in.name, number(in.name.c_str(), in.min, in.max));
+    }
+    (void)plant_now_s();
+    if (request.contains("params")) {
+      plant_->model().parameters() = trial;
+      plant_->parameters_changed();
+    }
+    for (const auto& [name, value] : board) engine_->firmware().set_board_input(name, value);
+    return {{"applied", request}};
+  }
+  if (cmd == "tap") {
+    reject_unknown_keys(request, {"cmd", "dtheta", "impulse"}, cmd);
+    const auto target = plant_->model().tap_target();
+    if (!target) throw ConfigError("tap: this plant cannot be tapped");
+    if (request.contains("dtheta") == request.contains("impulse")) throw ConfigError("tap: give exactly one of dtheta (rad/s) or impulse (N m s)");
+    const double dv = request.contains("dtheta") ? number("dtheta", -1000, 1000) : number("impulse", -10, 10) / target->inertia_kg_m2;
+    (void)plant_now_s();
+    std::vector<double> x(plant_->state().begin(), plant_->state().end());
+    const double before = x[target->velocity_state];
+    x[target->velocity_state] += dv;
+    plant_->edit_state(x);
+    return {{"velocity_before", before}, {"velocity_after", plant_->state()[target->velocity_state]}};
+  }
+  if (cmd == "torque") {
+    reject_unknown_keys(request, {"cmd", "value", "for_s"}, cmd);
+    if (plant_->disturbances().empty()) throw ConfigError("torque: this plant takes no disturbance");
+    if (!request.contains("value")) throw ConfigError("torque.value: missing key (N m)");
+    const double value = number("value", -100, 100);
+    const double for_s = request.contains("for_s") ? number("for_s", 0, 3600) : 0.0;
+    (void)plant_now_s();
+    std::vector<double> d(plant_->disturbances().begin(), plant_->disturbances().end());
+    d[0] = value;
+    plant_->set_disturbances(d);
+    torque_timer_.cancel();
+    if (for_s > 0) {
+      torque_timer_.expires_after(std::chrono::nanoseconds(from_seconds(for_s)));
+      torque_timer_.async_wait([this](const boost::system::error_code& ec) {
+        if (ec) return;
+        std::lock_guard relock(mutex_);
+        (void)plant_now_s();
+        std::vector<double> zero(plant_->disturbances().size(), 0.0);
+        plant_->set_disturbances(zero);
+      });
+    }
+    return {{"torque_nm", value}, {"for_s", for_s}};
+  }
+  if (cmd == "reset") {
+    reject_unknown_keys(request, {"cmd"}, cmd);
+    const std::int64_t t = options_.clock == ClockMode::lockstep ? engine_->lockstep_time() : now_ns();
+    if (scheduler_) scheduler_->drop_after(t);
+    engine_->reset(t);
+    pump();
+    return {{"reset_at_s", to_seconds(t)}};
+  }
+  throw ConfigError("unknown cmd '" + cmd + "' (known: state, set, tap, torque, reset)");
 }
 
 void ServeSession::follow_host_baud() {

@@ -12,6 +12,7 @@
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "control/control_server.hpp"
 #include "mcu/mcu_engine.hpp"
 #include "mcu/packet_recorder.hpp"
 #include "plant/plant_definition.hpp"
@@ -34,6 +35,8 @@ class ServeSession {
   [[nodiscard]] std::int64_t now_ns() const;  // bench time
   // Counters and timing statistics (printed at exit; the control channel serves them live).
   [[nodiscard]] nlohmann::json stats_json();
+  // One control-channel request (already past the envelope checks); ConfigError names what was wrong.
+  [[nodiscard]] nlohmann::json control(const nlohmann::json& request);
   [[nodiscard]] std::uint64_t packets_sent() const { return packets_sent_.load(); }
 
  private:
@@ -44,6 +47,8 @@ class ServeSession {
   void arm_timer();
   void on_packet_done(const std::shared_ptr<PacketRecord>& record, std::int64_t actual_ns, bool delivered);
   void follow_host_baud();
+  [[nodiscard]] double plant_now_s();  // advances the plant to now (never back) and returns its time
+  [[nodiscard]] nlohmann::json state_json();
 
   boost::asio::io_context& io_;
   ServeOptions options_;
@@ -55,6 +60,8 @@ class ServeSession {
   std::unique_ptr<TxScheduler> scheduler_;
   std::unique_ptr<PacketRecorder> recorder_;
   boost::asio::steady_timer event_timer_;
+  boost::asio::steady_timer torque_timer_;
+  std::unique_ptr<ControlServer> control_;
   std::int64_t epoch_ns_;
   std::recursive_mutex mutex_;  // engine and plant; the control channel shares it
   std::atomic<std::uint64_t> packets_sent_{0};

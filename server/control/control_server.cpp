@@ -1,0 +1,162 @@
+#include "control_server.hpp"
+
+#include <array>
+#include <deque>
+
+#include <boost/asio/write.hpp>
+
+#include "plant/config_error.hpp"
+#include "transport/host_port.hpp"
+
+namespace hilbench {
+
+using boost::asio::ip::tcp;
+
+class ControlServer::Connection : public std::enable_shared_from_this<Connection> {
+ public:
+  Connection(ControlServer& server, tcp::socket socket) : server_(server), socket_(std::move(socket)) {}
+
+  void start() { read_more(); }
+  void close() {
+    boost::system::error_code ignored;
+    socket_.close(ignored);
+  }
+
+ private:
+  void read_more() {
+    auto self = shared_from_this();
+    socket_.async_read_some(boost::asio::buffer(buffer_), [this, self](const boost::system::error_code& ec, std::size_t n) {
+      if (ec) {
+        server_.connections_.erase(self);
+        return;
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const char c = buffer_[i];
+        if (c == '\n') {
+          if (overlong_) {
+            overlong_ = false;  // the rest of the overlong line ends here; its error was already sent
+          } else {
+            reply(server_.respond(line_));
+          }
+          line_.clear();
+        } else if (!overlong_) {
+          line_ += c;
+          if (line_.size() > kMaxLine) {
+            // Answer at once and drop the rest of the line, so a client cannot make us buffer without bound.
+            ++server_.errors_;
+            reply({{"ok", false}, {"error", "line over 65536 bytes (requests are one JSON object per line)"}});
+            line_.clear();
+            overlong_ = true;
+          }
+        }
+      }
+      read_more();
+    });
+  }
+
+  void reply(const nlohmann::json& response) {
+    const bool idle = outbox_.empty();
+    outbox_.push_back(response.dump() + "\n");
+    if (idle) write_next();
+  }
+
+  void write_next() {
+    auto self = shared_from_this();
+    boost::asio::async_write(socket_, boost::asio::buffer(outbox_.front()), [this, self](const boost::system::error_code& ec, std::size_t) {
+      if (ec) return;
+      outbox_.pop_front();
+      if (!outbox_.empty()) write_next();
+    });
+  }
+
+  ControlServer& server_;
+  tcp::socket socket_;
+  std::array<char, 4096> buffer_{};
+  std::string line_;
+  bool overlong_ = false;
+  std::deque<std::string> outbox_;
+};
+
+ControlServer::ControlServer(boost::asio::io_context& io, const std::string& host_port, std::string token, Handler handler)
+    : acceptor_(io), token_(std::move(token)), handler_(std::move(handler)) {
+  const HostPort hp = parse_host_port(host_port, "--control");
+  if (!is_loopback(hp.host) && token_.empty()) {
+    throw ConfigError("--control " + host_port + ": binding to a non-loopback address needs --control-token TOKEN");
+  }
+  boost::system::error_code ec;
+  const auto address = boost::asio::ip::make_address(hp.host == "localhost" ? "127.0.0.1" : hp.host, ec);
+  if (ec) throw ConfigError("--control: '" + hp.host + "' is not an IP address");
+  const tcp::endpoint endpoint(address, hp.port);
+  acceptor_.open(endpoint.protocol(), ec);
+  if (!ec) acceptor_.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) acceptor_.bind(endpoint, ec);
+  if (!ec) acceptor_.listen(16, ec);
+  if (ec) throw ConfigError("--control " + host_port + ": " + ec.message());
+  accept_next();
+}
+
+ControlServer::~ControlServer() { stop(); }
+
+void ControlServer::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  boost::system::error_code ignored;
+  acceptor_.close(ignored);
+  for (const auto& c : connections_) c->close();
+  connections_.clear();
+}
+
+std::string ControlServer::endpoint() const {
+  const auto ep = acceptor_.local_endpoint();
+  return ep.address().to_string() + ":" + std::to_string(ep.port());
+}
+
+void ControlServer::accept_next() {
+  acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
+    if (stopped_ || ec == boost::asio::error::operation_aborted) return;
+    if (!ec) {
+      auto connection = std::make_shared<Connection>(*this, std::move(socket));
+      connections_.insert(connection);
+      connection->start();
+    }
+    accept_next();
+  });
+}
+
+nlohmann::json ControlServer::respond(const std::string& line) {
+  ++requests_;
+  nlohmann::json request;
+  try {
+    request = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::parse_error& e) {
+    ++errors_;
+    return {{"ok", false}, {"error", "malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what()}};
+  }
+  if (!request.is_object()) {
+    ++errors_;
+    return {{"ok", false}, {"error", "expected a JSON object per line, got " + request.dump()}};
+  }
+  if (!token_.empty()) {
+    const auto it = request.find("token");
+    if (it == request.end() || !it->is_string() || it->get<std::string>() != token_) {
+      ++refused_;
+      return {{"ok", false}, {"error", it == request.end() ? "refused: missing token" : "refused: wrong token"}};
+    }
+    request.erase("token");
+  } else {
+    request.erase("token");  // harmless when no token is configured
+  }
+  try {
+    nlohmann::json response = handler_(request);
+    response["ok"] = true;
+    return response;
+  } catch (const ConfigError& e) {
+    ++errors_;
+    return {{"ok", false}, {"error", e.what()}};
+  } catch (const std::exception& e) {
+    ++errors_;
+    return {{"ok", false}, {"error", std::string("internal error: ") + e.what()}};
+  }
+}
+
+}  // namespace hilbench
