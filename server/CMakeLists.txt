@@ -22,6 +22,7 @@ add_library(hilbench_server OBJECT
   transport/tcp_transport.cpp
   serve/serve_session.cpp
   control/control_server.cpp
+  faults/fault_set.cpp
   commands/input_sequence.cpp
   commands/sim_command.cpp
   commands/plants_command.cpp

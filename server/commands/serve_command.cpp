@@ -55,6 +55,7 @@ ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
   s.realtime = !o.has("no-realtime");
   if (auto v = o.find("control")) s.control = *v;
   if (auto v = o.find("control-token")) s.control_token = *v;
+  s.faults = o.all("fault");
   return s;
 }
 
@@ -103,6 +104,7 @@ const bool registered = cli::CommandRegistry::instance().add({
                 {"pwm", "MODE", "percent -> PWM: saturate (seed text) or avr (published sketch wrap-around)", "saturate"},
                 {"control", "HOST:PORT", "JSON control channel (127.0.0.1:0 picks a free port; the ready line names it)", ""},
                 {"control-token", "TOKEN", "required in every control request; needed to bind beyond loopback", ""},
+                {"fault", "NAME:K=V,...", "inject a fault from the start (see the README's fault table)", "", true},
                 {"no-realtime", "", "do not ask for SCHED_FIFO or lock memory", ""}},
     .run = run_serve,
 });

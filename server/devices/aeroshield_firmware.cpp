@@ -4,6 +4,7 @@
 #include <cstring>
 #include <numbers>
 
+#include "faults/fault_set.hpp"
 #include "plant/config_error.hpp"
 #include "plant/json_file.hpp"
 #include "plant/sensors/aeroshield_angle.hpp"
@@ -93,16 +94,26 @@ BenchNs AeroShieldFirmware::setup_duration() const {
 }
 
 void AeroShieldFirmware::write_pwm(McuPorts& ports, BenchNs t, std::uint8_t pwm) {
+  const FaultSet& faults = ports.faults();
+  if (const ActiveFault* stuck = faults.find("pwm_stuck")) pwm = static_cast<std::uint8_t>(stuck->number("value"));
   pwm_ = pwm;
-  // Mean-value model of the 976 Hz Timer0 PWM on D5: the support library's RMS voltage mapping.
-  const double u = full_scale_vrms_ * std::sqrt(static_cast<double>(pwm) / 255.0);
+  // Mean-value model of the 976 Hz Timer0 PWM on D5: the support library's RMS voltage mapping. A weak
+  // motor (thrust_scale) gives that fraction of the thrust: thrust goes with the voltage squared.
+  const double scale = faults.active("thrust_scale") ? faults.find("thrust_scale")->number("scale") : 1.0;
+  const double u = full_scale_vrms_ * std::sqrt(static_cast<double>(pwm) / 255.0 * scale);
   PlantSimulator& plant = ports.plant_at(t);
   plant.set_inputs(std::span<const double>(&u, 1));
 }
 
 void AeroShieldFirmware::sample_magnet(McuPorts& ports, BenchNs t) {
-  const double theta = ports.plant_at(t).state()[0];
-  sensor_.set_magnet_angle((magnet_rest_deg_ * kDegToRad) + theta);
+  const FaultSet& faults = ports.faults();
+  if (faults.active("magnet_lost")) {
+    // No field: STATUS loses MD; the CORDIC output is meaningless, modelled as holding its last value.
+    sensor_.set_magnet_field(As5600MagnetField::lost());
+    return;
+  }
+  if (!sensor_.magnet_field().detected) sensor_.set_magnet_field(As5600MagnetField::nominal());
+  sensor_.set_magnet_angle((magnet_rest_deg_ * kDegToRad) + ports.plant_at(t).state()[0]);
 }
 
 std::vector<SetupStep> AeroShieldFirmware::setup_steps() {
@@ -153,15 +164,35 @@ void AeroShieldFirmware::cycle(McuPorts& ports, CycleIo& io) {
   write_pwm(ports, io.t, pwm);
   const std::uint32_t control_time = ports.micros(io.t);
 
-  const double i2c_us = std::max(0.0, i2c_duration_.draw_us(ports.rng()));
+  const FaultSet& faults = ports.faults();
+  if (faults.generation() != faults_seen_) {
+    faults_seen_ = faults.generation();
+    live_i2c_.reset();
+    if (const ActiveFault* delay = faults.find("i2c_delay")) live_i2c_ = JitterSpec::parse(delay->specs.at("spec"), 0.0, "fault i2c_delay.spec");
+    if (!faults.active("sensor_stuck")) stuck_angle_.reset();
+  }
+  const double i2c_us = std::max(0.0, (live_i2c_ ? *live_i2c_ : i2c_duration_).draw_us(ports.rng()));
   io.sensor_instant = io.t + from_us(i2c_us * timing_.i2c_sample_fraction);
   sample_magnet(ports, io.sensor_instant);
   const PlantSimulator& plant = ports.plant_at(io.sensor_instant);
   const double theta_true = plant.state()[0];
   const double omega_true = plant.state()[1];
   const double u_vrms = plant.inputs()[0];
-  const std::uint16_t angle = sensor_.read_angle();
-  const float output = static_cast<float>(aeroshield_degrees(angle, angle_at_boot_));
+  std::uint16_t angle = sensor_.read_angle();
+  if (faults.active("sensor_stuck")) {
+    if (!stuck_angle_) stuck_angle_ = angle;
+    angle = *stuck_angle_;
+  }
+  if (faults.active("i2c_failure")) {
+    // No ACK: Wire.requestFrom() gets no bytes and each Wire.read() returns -1, so the library's
+    // (high << 8 | low) is 0xFFFF, masked to the 12-bit register width: 4095.
+    angle = 0x0FFF;
+  }
+  double degrees = aeroshield_degrees(angle, angle_at_boot_);
+  // Measurement faults act on the reading the host gets (not on the calibration at boot).
+  if (const ActiveFault* offset = faults.find("sensor_offset")) degrees += offset->number("deg");
+  if (const ActiveFault* noise = faults.find("sensor_noise")) degrees += noise->number("sd_deg") * ports.rng().normal();
+  const float output = static_cast<float>(degrees);
   io.t += from_us(i2c_us);
 
   io.t += from_us(timing_.adc_us);
@@ -177,7 +208,7 @@ void AeroShieldFirmware::cycle(McuPorts& ports, CycleIo& io) {
   p.set_unsigned(f_control_time_, control_time);
   p.set_unsigned(f_dt_, dt);
   previous_time_ = time;
-  io.record_values = {static_cast<double>(pwm), u_vrms, theta_true, omega_true, static_cast<double>(angle)};
+  io.record_values = {static_cast<double>(pwm_), u_vrms, theta_true, omega_true, static_cast<double>(angle)};
 }
 
 nlohmann::json AeroShieldFirmware::state_json() const {
@@ -185,7 +216,8 @@ nlohmann::json AeroShieldFirmware::state_json() const {
           {"potentiometer_percent", potentiometer_percent_},
           {"angle_at_boot", angle_at_boot_},
           {"as5600_angle", sensor_.read_angle()},
-          {"as5600_raw_angle", sensor_.read_raw_angle()}};
+          {"as5600_raw_angle", sensor_.read_raw_angle()},
+          {"as5600_status", sensor_.status()}};
 }
 
 }  // namespace hilbench

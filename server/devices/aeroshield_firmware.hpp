@@ -4,6 +4,7 @@
 // the AS5600 over I²C, read the potentiometer (A3), send the 24-byte packet.
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "mcu/device_firmware.hpp"
 #include "mcu/jitter_spec.hpp"
@@ -74,6 +75,9 @@ class AeroShieldFirmware final : public DeviceFirmware {
   std::uint16_t angle_at_boot_ = 0;
   std::uint32_t previous_time_ = 0;
   std::uint8_t pwm_ = 0;
+  std::optional<std::uint16_t> stuck_angle_;  // the reading a sensor_stuck fault froze
+  std::uint64_t faults_seen_ = ~0ull;
+  std::optional<JitterSpec> live_i2c_;       // an i2c_delay fault's spec
 };
 
 }  // namespace hilbench

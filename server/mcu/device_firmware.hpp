@@ -18,6 +18,7 @@
 
 namespace hilbench {
 
+class FaultSet;
 class PacketBuffer;
 struct ProtocolSpec;
 
@@ -30,6 +31,8 @@ class McuPorts {
   virtual PlantSimulator& plant_at(BenchNs t) = 0;
   [[nodiscard]] virtual std::uint32_t micros(BenchNs t) const = 0;
   virtual RandomSource& rng() = 0;
+  // The faults currently injected (sensor, actuator and timing faults act inside the firmware path).
+  [[nodiscard]] virtual const FaultSet& faults() const = 0;
 };
 
 // One loop iteration that found a command: the firmware advances `t` by each step's cost, fills the

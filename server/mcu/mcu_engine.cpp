@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "faults/fault_set.hpp"
 #include "plant/config_error.hpp"
 #include "plant/json_file.hpp"
 
@@ -172,10 +173,22 @@ void McuEngine::run_event(BenchNs at, const Event& event) {
   }
 }
 
+const FaultSet& McuEngine::faults() const {
+  static const FaultSet none;
+  return faults_ != nullptr ? *faults_ : none;
+}
+
 void McuEngine::maybe_schedule_cycle() {
   if (cycle_scheduled_ || !serial_open_ || rx_.available() < command_size_) return;
+  if (faults().generation() != faults_seen_) {
+    faults_seen_ = faults().generation();
+    const ActiveFault* live = faults().find("loop_jitter");
+    live_poll_delay_.reset();
+    if (live != nullptr) live_poll_delay_ = JitterSpec::parse(live->specs.at("spec"), 0.0, "fault loop_jitter.spec");
+  }
+  const JitterSpec& delay = live_poll_delay_ ? *live_poll_delay_ : poll_delay_;
   const BenchNs complete = rx_.peek(command_size_ - 1).arrival;
-  const BenchNs poll = complete + from_us(poll_delay_.draw_us(rng_));
+  const BenchNs poll = complete + from_us(delay.draw_us(rng_));
   schedule(std::max(poll, mcu_free_at_), {Event::Kind::loop_cycle, 0});
   cycle_scheduled_ = true;
 }

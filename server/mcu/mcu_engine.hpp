@@ -73,6 +73,7 @@ class McuEngine final : private McuPorts {
   [[nodiscard]] std::vector<ScheduledByte> take_scheduled();
 
   void set_baud(long baud);
+  void set_faults(const FaultSet* faults) { faults_ = faults; }
   [[nodiscard]] long baud() const { return baud_; }
   [[nodiscard]] bool lockstep() const { return options_.lockstep_ts_s > 0.0; }
   [[nodiscard]] BenchNs lockstep_time() const { return sim_now_; }
@@ -91,6 +92,7 @@ class McuEngine final : private McuPorts {
   PlantSimulator& plant_at(BenchNs t) override;
   [[nodiscard]] std::uint32_t micros(BenchNs t) const override;
   RandomSource& rng() override { return rng_; }
+  [[nodiscard]] const FaultSet& faults() const override;
 
   struct Event {
     enum class Kind { setup_step, serial_begin, loop_cycle } kind;
@@ -110,6 +112,9 @@ class McuEngine final : private McuPorts {
   EngineOptions options_;
   RandomSource rng_;
   JitterSpec poll_delay_;
+  const FaultSet* faults_ = nullptr;
+  std::uint64_t faults_seen_ = ~0ull;  // FaultSet generation the live loop-jitter spec was read at
+  std::optional<JitterSpec> live_poll_delay_;
   long baud_;
   BenchNs byte_time_;
   RxLine rx_;

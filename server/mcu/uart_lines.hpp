@@ -45,6 +45,7 @@ struct ScheduledByte {
   std::uint8_t value = 0;
   BenchNs release = 0;  // when its stop bit completes: the earliest instant the host may read it
   std::shared_ptr<PacketRecord> completes;  // set on the last byte of a telemetry packet
+  bool lost = false;                        // dropped on the wire (a fault): never written, still timed
 };
 
 class TxLine {

@@ -81,7 +81,7 @@ void TxScheduler::run() {
     batch.clear();
     finished.clear();
     while (!queue_.empty() && queue_.front().release <= now) {
-      batch.push_back(queue_.front().value);
+      if (!queue_.front().lost) batch.push_back(queue_.front().value);
       if (queue_.front().completes) finished.emplace_back(std::move(queue_.front().completes), queue_.front().release);
       queue_.pop_front();
     }

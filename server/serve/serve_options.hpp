@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace hilbench {
 
@@ -27,6 +28,7 @@ struct ServeOptions {
   bool realtime = true;      // try SCHED_FIFO + mlockall
   std::string control;       // HOST:PORT of the JSON control channel; "" = off
   std::string control_token;
+  std::vector<std::string> faults;  // --fault name:key=value,...
 };
 
 }  // namespace hilbench

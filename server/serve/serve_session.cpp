@@ -21,7 +21,12 @@ constexpr std::int64_t kLookaheadNs = 1'000'000;
 }  // namespace
 
 ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& options)
-    : io_(io), options_(options), event_timer_(io), torque_timer_(io), epoch_ns_(monotonic_ns()) {
+    : io_(io),
+      options_(options),
+      event_timer_(io),
+      torque_timer_(io),
+      fault_rng_(options.seed ^ 0x9e3779b97f4a7c15ull),
+      epoch_ns_(monotonic_ns()) {
   PlantDefinition definition = load_plant(options.plant);
   plant_name_ = definition.name;
   protocol_ = load_protocol(definition.protocol);
@@ -44,6 +49,11 @@ ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& opti
   eo.baud = options.baud;
   eo.lockstep_ts_s = options.clock == ClockMode::lockstep ? options.ts_s : 0.0;
   engine_ = std::make_unique<McuEngine>(protocol_, std::move(firmware), *plant_, eo);
+  engine_->set_faults(&faults_);
+  for (const auto& text : options.faults) {
+    if (text.rfind("garbage", 0) == 0) throw ConfigError("--fault garbage: a one-time burst; inject it through the control channel");
+    faults_.activate_from_text(text);
+  }
 
   if (!options.attach.empty()) {
     transport_ = make_tty_transport(io_, options.attach, options.baud);
@@ -129,6 +139,9 @@ nlohmann::json ServeSession::stats_json() {
                       {"rx_buffered", engine_->rx_available()},
                       {"baud", engine_->baud()},
                       {"delivery_latency_us", static_cast<double>(transport_->delivery_latency_ns()) * 1e-3}};
+  j["faults_active"] = faults_.to_json();
+  j["wire_dropped"] = wire_dropped_;
+  j["wire_corrupted"] = wire_corrupted_;
   if (control_) {
     j["control_requests"] = control_->requests();
     j["control_refused"] = control_->refused();
@@ -269,7 +282,29 @@ nlohmann::json ServeSession::control(const nlohmann::json& request) {
     pump();
     return {{"reset_at_s", to_seconds(t)}};
   }
-  throw ConfigError("unknown cmd '" + cmd + "' (known: state, set, tap, torque, reset)");
+  if (cmd == "fault") {
+    if (!request.contains("name") || !request.at("name").is_string()) throw ConfigError("fault.name: expected the fault's name (a string)");
+    const std::string name = request.at("name").get<std::string>();
+    nlohmann::json parameters = request;
+    parameters.erase("cmd");
+    parameters.erase("name");
+    if (name == "garbage") {
+      FaultSet check;  // validate with the catalogue, then inject once
+      check.activate(name, parameters);
+      inject_garbage(static_cast<std::size_t>(check.find(name)->number("bytes")));
+      return {{"injected", check.find(name)->number("bytes")}};
+    }
+    (void)plant_now_s();
+    faults_.activate(name, parameters);
+    return {{"faults_active", faults_.to_json()}};
+  }
+  if (cmd == "clear") {
+    reject_unknown_keys(request, {"cmd", "name"}, cmd);
+    if (!request.contains("name") || !request.at("name").is_string()) throw ConfigError("clear.name: expected the fault's name (a string)");
+    const bool was = faults_.clear(request.at("name").get<std::string>());
+    return {{"was_active", was}, {"faults_active", faults_.to_json()}};
+  }
+  throw ConfigError("unknown cmd '" + cmd + "' (known: state, set, tap, torque, reset, fault, clear)");
 }
 
 void ServeSession::follow_host_baud() {
@@ -300,9 +335,64 @@ void ServeSession::on_closed(std::int64_t mono) {
   pump();
 }
 
-void ServeSession::on_received(std::span<const std::uint8_t> bytes, std::int64_t mono) {
+std::vector<std::uint8_t> ServeSession::wire_in(std::span<const std::uint8_t> bytes) {
+  std::vector<std::uint8_t> out;
+  out.reserve(bytes.size());
+  const ActiveFault* drop = faults_.find("rx_drop");
+  const ActiveFault* corrupt = faults_.find("rx_corrupt");
+  for (std::uint8_t b : bytes) {
+    if (drop != nullptr && fault_rng_.bernoulli(drop->number("p"))) {
+      ++wire_dropped_;
+      continue;
+    }
+    if (corrupt != nullptr && fault_rng_.bernoulli(corrupt->number("p"))) {
+      b = static_cast<std::uint8_t>(b ^ (1u << (fault_rng_.bits() % 8)));
+      ++wire_corrupted_;
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+void ServeSession::wire_out(std::vector<ScheduledByte>& bytes) {
+  const ActiveFault* drop = faults_.find("tx_drop");
+  const ActiveFault* corrupt = faults_.find("tx_corrupt");
+  const ActiveFault* delay = faults_.find("reply_delay");
+  if (drop == nullptr && corrupt == nullptr && delay == nullptr) return;
+  std::optional<JitterSpec> delay_spec;
+  if (delay != nullptr) delay_spec = JitterSpec::parse(delay->specs.at("spec"), 0.0, "fault reply_delay.spec");
+  BenchNs shift = -1, previous = 0;
+  for (auto& b : bytes) {
+    // One delay per reply (drawn at its first byte); order and spacing are kept.
+    if (delay_spec && shift < 0) shift = from_us(delay_spec->draw_us(fault_rng_));
+    if (shift > 0) b.release = std::max(previous, b.release + shift);
+    previous = b.release;
+    if (b.completes) shift = -1;
+    if (drop != nullptr && fault_rng_.bernoulli(drop->number("p"))) {
+      b.lost = true;
+      ++wire_dropped_;
+    } else if (corrupt != nullptr && fault_rng_.bernoulli(corrupt->number("p"))) {
+      b.value = static_cast<std::uint8_t>(b.value ^ (1u << (fault_rng_.bits() % 8)));
+      ++wire_corrupted_;
+    }
+  }
+}
+
+void ServeSession::inject_garbage(std::size_t count) {
+  std::vector<std::uint8_t> junk(count);
+  for (auto& b : junk) b = static_cast<std::uint8_t>(fault_rng_.bits());
+  if (options_.clock == ClockMode::lockstep) {
+    engine_->receive_lockstep(junk, now_ns());
+  } else {
+    engine_->receive(junk, now_ns(), now_ns());
+  }
+  pump();
+}
+
+void ServeSession::on_received(std::span<const std::uint8_t> raw, std::int64_t mono) {
   std::lock_guard lock(mutex_);
   follow_host_baud();
+  const std::vector<std::uint8_t> bytes = wire_in(raw);
   if (options_.clock == ClockMode::lockstep) {
     engine_->receive_lockstep(bytes, mono - epoch_ns_);
   } else {
@@ -318,9 +408,12 @@ void ServeSession::pump() {
     engine_->run_until(std::numeric_limits<std::int64_t>::max());
     auto bytes = engine_->take_scheduled();
     if (bytes.empty()) return;
+    wire_out(bytes);
     std::vector<std::uint8_t> out;
     out.reserve(bytes.size());
-    for (const auto& b : bytes) out.push_back(b.value);
+    for (const auto& b : bytes) {
+      if (!b.lost) out.push_back(b.value);
+    }
     const std::size_t accepted = transport_->write(out);
     tx_refused_ += out.size() - accepted;
     const std::int64_t at = now_ns();
@@ -330,7 +423,9 @@ void ServeSession::pump() {
     return;
   }
   engine_->run_until(now_ns() + kLookaheadNs);
-  scheduler_->push(engine_->take_scheduled());
+  auto bytes = engine_->take_scheduled();
+  wire_out(bytes);
+  scheduler_->push(std::move(bytes));
   arm_timer();
 }
 

@@ -13,6 +13,7 @@
 #include <boost/asio/steady_timer.hpp>
 
 #include "control/control_server.hpp"
+#include "faults/fault_set.hpp"
 #include "mcu/mcu_engine.hpp"
 #include "mcu/packet_recorder.hpp"
 #include "plant/plant_definition.hpp"
@@ -44,6 +45,10 @@ class ServeSession {
   void on_closed(std::int64_t mono);
   void on_received(std::span<const std::uint8_t> bytes, std::int64_t mono);
   void pump();           // hand scheduled bytes on; arm the event timer (caller holds mutex_)
+  // Wire faults: on bytes from the host before the MCU sees them, on bytes the MCU sends.
+  std::vector<std::uint8_t> wire_in(std::span<const std::uint8_t> bytes);
+  void wire_out(std::vector<ScheduledByte>& bytes);
+  void inject_garbage(std::size_t count);
   void arm_timer();
   void on_packet_done(const std::shared_ptr<PacketRecord>& record, std::int64_t actual_ns, bool delivered);
   void follow_host_baud();
@@ -62,6 +67,9 @@ class ServeSession {
   boost::asio::steady_timer event_timer_;
   boost::asio::steady_timer torque_timer_;
   std::unique_ptr<ControlServer> control_;
+  FaultSet faults_;
+  RandomSource fault_rng_;  // wire faults: their own stream of the --seed generator
+  std::uint64_t wire_dropped_ = 0, wire_corrupted_ = 0;
   std::int64_t epoch_ns_;
   std::recursive_mutex mutex_;  // engine and plant; the control channel shares it
   std::atomic<std::uint64_t> packets_sent_{0};

@@ -1,0 +1,126 @@
+#include "fault_set.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "cli/options.hpp"
+#include "mcu/jitter_spec.hpp"
+#include "plant/config_error.hpp"
+#include "util/csv_table.hpp"
+
+namespace hilbench {
+
+const std::vector<FaultKind>& fault_catalogue() {
+  static const std::vector<FaultKind> catalogue{
+      {"rx_drop", "wire", "host->MCU bytes lost on the wire", {{"p", 0, 1, 0.01, false, "probability per byte"}}},
+      {"tx_drop", "wire", "MCU->host bytes lost on the wire", {{"p", 0, 1, 0.01, false, "probability per byte"}}},
+      {"rx_corrupt", "wire", "host->MCU bytes with one bit flipped", {{"p", 0, 1, 0.01, false, "probability per byte"}}},
+      {"tx_corrupt", "wire", "MCU->host bytes with one bit flipped", {{"p", 0, 1, 0.01, false, "probability per byte"}}},
+      {"reply_delay", "wire", "extra delay before each reply leaves", {{"spec", 0, 0, 0, true, "jitter SPEC in microseconds"}}},
+      {"garbage", "wire", "a burst of random bytes into the MCU's RX, once", {{"bytes", 1, 4096, 16, false, "how many"}}},
+      {"sensor_stuck", "sensor", "the angle reading freezes at its current value", {}},
+      {"sensor_noise", "sensor", "additive Gaussian noise on the sensed angle", {{"sd_deg", 0, 90, 0.5, false, "standard deviation, degrees"}}},
+      {"sensor_offset", "sensor", "constant offset on the sensed angle", {{"deg", -360, 360, 1.0, false, "degrees"}}},
+      {"i2c_failure", "sensor", "the AS5600 read fails (no ACK); the library returns 0xFFFF", {}},
+      {"magnet_lost", "sensor", "STATUS without the magnet-detected bit; the angle output holds", {}},
+      {"thrust_scale", "actuator", "a weak or dead motor", {{"scale", 0, 1, 0.5, false, "thrust multiplier"}}},
+      {"pwm_stuck", "actuator", "the PWM output stuck at a value", {{"value", 0, 255, 0, false, "PWM byte"}}},
+      {"i2c_delay", "timing", "the I2C read duration, changed live", {{"spec", 0, 0, 0, true, "jitter SPEC in microseconds"}}},
+      {"loop_jitter", "timing", "the loop-poll delay, changed live", {{"spec", 0, 0, 0, true, "jitter SPEC in microseconds"}}},
+  };
+  return catalogue;
+}
+
+namespace {
+const FaultKind& kind_of(const std::string& name) {
+  for (const auto& k : fault_catalogue()) {
+    if (k.name == name) return k;
+  }
+  std::string known;
+  for (const auto& k : fault_catalogue()) known += (known.empty() ? "" : ", ") + k.name;
+  throw ConfigError("unknown fault '" + name + "' (known: " + known + ")");
+}
+}  // namespace
+
+void FaultSet::activate(const std::string& name, const nlohmann::json& parameters) {
+  const FaultKind& kind = kind_of(name);
+  if (!parameters.is_object()) throw ConfigError("fault " + name + ": expected an object of parameters");
+  ActiveFault fault;
+  for (const auto& [key, value] : parameters.items()) {
+    const auto it = std::find_if(kind.parameters.begin(), kind.parameters.end(), [&](const auto& p) { return p.key == key; });
+    if (it == kind.parameters.end()) {
+      std::string known;
+      for (const auto& p : kind.parameters) known += (known.empty() ? "" : ", ") + p.key;
+      throw ConfigError("fault " + name + "." + key + ": unknown parameter (" + (known.empty() ? "it takes none" : "known: " + known) + ")");
+    }
+    if (it->is_spec) {
+      if (!value.is_string()) throw ConfigError("fault " + name + "." + key + ": expected a SPEC string such as \"uniform:0:50\"");
+      (void)JitterSpec::parse(value.get<std::string>(), 0.0, "fault " + name + "." + key);
+      fault.specs[key] = value.get<std::string>();
+    } else {
+      if (!value.is_number()) throw ConfigError("fault " + name + "." + key + ": expected a number, got " + value.dump());
+      const double v = value.get<double>();
+      if (!(v >= it->min && v <= it->max)) {
+        throw ConfigError("fault " + name + "." + key + ": " + format_number(v) + " is out of range [" + format_number(it->min) + ", " +
+                          format_number(it->max) + "]");
+      }
+      fault.numbers[key] = v;
+    }
+  }
+  for (const auto& p : kind.parameters) {
+    if (p.is_spec && !fault.specs.contains(p.key)) throw ConfigError("fault " + name + "." + p.key + ": missing key (" + p.meaning + ")");
+    if (!p.is_spec && !fault.numbers.contains(p.key)) fault.numbers[p.key] = p.fallback;
+  }
+  active_[name] = std::move(fault);
+  ++generation_;
+}
+
+void FaultSet::activate_from_text(const std::string& text) {
+  // name:key=value,key=value  (values are numbers, or SPEC strings for SPEC parameters)
+  const auto colon = text.find(':');
+  const std::string name = text.substr(0, colon);
+  const FaultKind& kind = kind_of(name);
+  nlohmann::json parameters = nlohmann::json::object();
+  if (colon != std::string::npos) {
+    std::stringstream in(text.substr(colon + 1));
+    for (std::string item; std::getline(in, item, ',');) {
+      const auto eq = item.find('=');
+      if (eq == std::string::npos) throw ConfigError("--fault " + text + ": '" + item + "' is not key=value");
+      const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+      const auto it = std::find_if(kind.parameters.begin(), kind.parameters.end(), [&](const auto& p) { return p.key == key; });
+      if (it != kind.parameters.end() && !it->is_spec) {
+        const auto number = cli::parse_finite_double(value);
+        if (!number) throw ConfigError("--fault " + text + ": " + key + "='" + value + "' is not a number");
+        parameters[key] = *number;
+      } else {
+        parameters[key] = value;
+      }
+    }
+  }
+  activate(name, parameters);
+}
+
+bool FaultSet::clear(const std::string& name) {
+  (void)kind_of(name);
+  const bool was = active_.erase(name) > 0;
+  if (was) ++generation_;
+  return was;
+}
+
+const ActiveFault* FaultSet::find(const std::string& name) const {
+  const auto it = active_.find(name);
+  return it == active_.end() ? nullptr : &it->second;
+}
+
+nlohmann::json FaultSet::to_json() const {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [name, fault] : active_) {
+    nlohmann::json p = nlohmann::json::object();
+    for (const auto& [k, v] : fault.numbers) p[k] = v;
+    for (const auto& [k, v] : fault.specs) p[k] = v;
+    out[name] = p;
+  }
+  return out;
+}
+
+}  // namespace hilbench
