@@ -39,6 +39,7 @@ struct GuardSpec {
 // What a tap on the device changes: an angular velocity state, and the inertia that turns an impulse
 // (N m s) into a change of it.
 struct TapTarget {
+  std::size_t position_state = 0;  // what a hand holding the device fixes
   std::size_t velocity_state = 0;
   double inertia_kg_m2 = 1.0;
 };

@@ -54,6 +54,23 @@ void PlantSimulator::edit_state(std::span<const double> x) {
   needs_restart_ = true;
 }
 
+void PlantSimulator::hold(std::size_t position_state, std::size_t velocity_state, double value) {
+  hold_ = Hold{position_state, velocity_state, value};
+  apply_hold();
+}
+
+void PlantSimulator::release() {
+  hold_.reset();
+  needs_restart_ = true;
+}
+
+void PlantSimulator::apply_hold() {
+  x_[hold_->position] = hold_->value;
+  x_[hold_->velocity] = 0.0;
+  model_->on_state_edited(x_, mode_);
+  needs_restart_ = true;
+}
+
 void PlantSimulator::parameters_changed() {
   model_->parameters_changed();
   model_->on_state_edited(x_, mode_);
@@ -110,6 +127,9 @@ void PlantSimulator::advance_to(double t) {
     if (++events > kMaxEventsPerAdvance) throw std::runtime_error("too many events in one interval (Zeno behaviour)");
   }
   t_ = t;
+  // Held: whatever the free dynamics did in between, the hand keeps the position where it is. Every
+  // instant the MCU samples is an advance_to() end, so the sensor always sees the held angle.
+  if (hold_) apply_hold();
 }
 
 std::vector<double> PlantSimulator::outputs() const {

@@ -4,6 +4,7 @@
 // the only owner of the plant's state; the MCU emulation asks it to advance to modelled instants.
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,6 +31,11 @@ class PlantSimulator {
 
   // Replaces the state (a tap, a hand); the model makes it consistent with the mode.
   void edit_state(std::span<const double> x);
+  // A hand holds a position state at `value` (its velocity zero) until release(); the rest of the
+  // state (a motor's lag, say) keeps evolving.
+  void hold(std::size_t position_state, std::size_t velocity_state, double value);
+  void release();
+  [[nodiscard]] bool held() const { return hold_.has_value(); }
   // Tells the simulator the model's parameters changed (live `set params`).
   void parameters_changed();
 
@@ -59,6 +65,12 @@ class PlantSimulator {
   std::vector<std::uint64_t> event_counts_;
   EvalContext held_ctx_;  // the context the integrator integrates with; stable address
   bool needs_restart_ = true;
+  struct Hold {
+    std::size_t position, velocity;
+    double value;
+  };
+  std::optional<Hold> hold_;
+  void apply_hold();
 };
 
 }  // namespace hilbench

@@ -178,6 +178,7 @@ nlohmann::json ServeSession::state_json() {
   const std::vector<double> outputs = plant_->outputs();
   plant["outputs"] = named(model.output_specs(), outputs);
   plant["mode"] = std::vector<int>(plant_->mode().begin(), plant_->mode().end());
+  plant["held"] = plant_->held();
   nlohmann::json events = nlohmann::json::object();
   for (std::size_t i = 0; i < model.guard_specs().size(); ++i) events[model.guard_specs()[i].name] = plant_->event_counts()[i];
   plant["events"] = events;
@@ -274,6 +275,23 @@ nlohmann::json ServeSession::control(const nlohmann::json& request) {
     }
     return {{"torque_nm", value}, {"for_s", for_s}};
   }
+  if (cmd == "hold") {
+    reject_unknown_keys(request, {"cmd", "theta"}, cmd);
+    const auto target = plant_->model().tap_target();
+    if (!target) throw ConfigError("hold: this plant cannot be held");
+    if (!request.contains("theta")) throw ConfigError("hold.theta: missing key (rad)");
+    const double theta = number("theta", -10, 10);
+    (void)plant_now_s();
+    plant_->hold(target->position_state, target->velocity_state, theta);
+    return {{"held_at", plant_->state()[target->position_state]}};
+  }
+  if (cmd == "release") {
+    reject_unknown_keys(request, {"cmd"}, cmd);
+    (void)plant_now_s();
+    const bool was = plant_->held();
+    plant_->release();
+    return {{"was_held", was}};
+  }
   if (cmd == "reset") {
     reject_unknown_keys(request, {"cmd"}, cmd);
     const std::int64_t t = options_.clock == ClockMode::lockstep ? engine_->lockstep_time() : now_ns();
@@ -304,7 +322,7 @@ nlohmann::json ServeSession::control(const nlohmann::json& request) {
     const bool was = faults_.clear(request.at("name").get<std::string>());
     return {{"was_active", was}, {"faults_active", faults_.to_json()}};
   }
-  throw ConfigError("unknown cmd '" + cmd + "' (known: state, set, tap, torque, reset, fault, clear)");
+  throw ConfigError("unknown cmd '" + cmd + "' (known: state, set, tap, torque, hold, release, reset, fault, clear)");
 }
 
 void ServeSession::follow_host_baud() {

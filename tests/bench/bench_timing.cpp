@@ -9,12 +9,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include "realtime/realtime_thread.hpp"
+#include "support/control_client.hpp"
 #include "support/serial_host.hpp"
 #include "support/serve_process.hpp"
 #include "support/temp_dir.hpp"
@@ -48,7 +51,7 @@ double read_reply(int fd, std::uint8_t* out, std::size_t n, std::int64_t spin_fr
   return static_cast<double>(monotonic_ns()) * 1e-9;
 }
 
-RunResult run(long baud, int cycles, double period_s, bool hog) {
+RunResult run(long baud, int cycles, double period_s, bool hog, bool control_poll) {
   TempDir dir;
   pid_t hog_pid = -1;
   if (hog) {
@@ -58,8 +61,27 @@ RunResult run(long baud, int cycles, double period_s, bool hog) {
       while (true) x = x + 1;
     }
   }
-  ServeProcess server({"--link", (dir / "dev.tty").string(), "--boot-ms", "100", "--baud", "auto", "--record",
-                       (dir / "rec.csv").string()});
+  std::vector<std::string> args{"--link", (dir / "dev.tty").string(), "--boot-ms", "100", "--baud", "auto", "--record",
+                                 (dir / "rec.csv").string()};
+  if (control_poll) args.insert(args.end(), {"--control", "127.0.0.1:0"});
+  ServeProcess server(args);
+  // A control client asking for the full state at 100 Hz all through the run (issue: the control channel
+  // must not disturb the serial timing).
+  std::atomic<bool> polling{control_poll};
+  std::atomic<int> polls{0};
+  std::thread poller;
+  if (control_poll) {
+    poller = std::thread([&] {
+      ControlClient control(control_port(server.ready_line()));
+      std::int64_t next = monotonic_ns();
+      while (polling) {
+        next += 10'000'000;
+        sleep_until_ns(next, 0);
+        (void)control.request(R"({"cmd":"state"})");
+        ++polls;
+      }
+    });
+  }
   SerialHost host(server.link(), baud);
   open_and_boot(host);
   std::vector<double> host_read_s, cycle_ms;
@@ -78,6 +100,8 @@ RunResult run(long baud, int cycles, double period_s, bool hog) {
     host_read_s.push_back(t1);
     cycle_ms.push_back((t1 - t0) * 1e3);
   }
+  polling = false;
+  if (poller.joinable()) poller.join();
   const auto stats = [&] {
     server.stop();
     return server.final_stats();
@@ -110,13 +134,15 @@ RunResult run(long baud, int cycles, double period_s, bool hog) {
 
 int main(int argc, char** argv) {
   const int cycles = argc > 1 ? std::max(100, std::atoi(argv[1])) : 3000;
+  const bool control_poll = argc > 2 && std::string(argv[2]) == "--control-poll";
   const double period_s = 0.005;
-  std::printf("bench_timing: %d commands per run at a %.0f ms host period; last reply byte, microseconds\n", cycles, period_s * 1e3);
+  std::printf("bench_timing: %d commands per run at a %.0f ms host period%s; last reply byte, microseconds\n", cycles,
+              period_s * 1e3, control_poll ? ", control client polling state at 100 Hz" : "");
   std::printf("%-10s %7s %11s | %-32s | %-32s\n", "load", "baud", "cycle mean", "host readable - model p50/p99/p99.9/max",
               "server write - model p50/p99/p99.9/max");
   for (const bool hog : {false, true}) {
     for (const long baud : {250000L, 115200L}) {
-      const RunResult r = run(baud, cycles, period_s, hog);
+      const RunResult r = run(baud, cycles, period_s, hog, control_poll);
       std::printf("%-10s %7ld %8.3f ms | %6.1f %6.1f %7.1f %8.1f       | %6.1f %6.1f %7.1f %8.1f   %s\n", hog ? "cpu hog" : "unloaded",
                   baud, r.cycle_ms.mean, r.host_late_us.p50, r.host_late_us.p99, r.host_late_us.p999, r.host_late_us.max,
                   r.server_late_us.p50, r.server_late_us.p99, r.server_late_us.p999, r.server_late_us.max,

@@ -76,6 +76,21 @@ TEST_F(ControlTest, LiveParameterChangeIsValidatedAndApplied) {
   EXPECT_EQ(control_->request(R"({"cmd":"state"})")["plant"]["params"]["thrust_a"], 0.0);
 }
 
+TEST_F(ControlTest, HoldKeepsTheAngleUntilReleased) {
+  const auto r = control_->request(R"({"cmd":"hold","theta":0.5})");
+  ASSERT_TRUE(r["ok"].get<bool>()) << r.dump();
+  // A hand at 0.5 rad (28.6°) against full thrust: the host reads the held angle, steady.
+  for (int k = 0; k < 100; ++k) {
+    const AeroPacket p = exchange(*host_, 100.0f);
+    ASSERT_NEAR(p.output, 0.5 * 180 / 3.14159265358979, 0.07);
+  }
+  EXPECT_TRUE(control_->request(R"({"cmd":"state"})")["plant"]["held"].get<bool>());
+  EXPECT_TRUE(control_->request(R"({"cmd":"release"})")["was_held"].get<bool>());
+  float last = 0;
+  for (int k = 0; k < 100; ++k) last = exchange(*host_, 100.0f).output;
+  EXPECT_GT(last, 40.0f) << "released under full thrust, it rises";
+}
+
 TEST_F(ControlTest, ResetRebootsLikeReopeningThePort) {
   EXPECT_TRUE(control_->request(R"({"cmd":"reset"})")["ok"].get<bool>());
   open_and_boot(*host_);
