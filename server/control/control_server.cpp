@@ -83,15 +83,7 @@ ControlServer::ControlServer(boost::asio::io_context& io, const std::string& hos
   if (!is_loopback(hp.host) && token_.empty()) {
     throw ConfigError("--control " + host_port + ": binding to a non-loopback address needs --control-token TOKEN");
   }
-  boost::system::error_code ec;
-  const auto address = boost::asio::ip::make_address(hp.host == "localhost" ? "127.0.0.1" : hp.host, ec);
-  if (ec) throw ConfigError("--control: '" + hp.host + "' is not an IP address");
-  const tcp::endpoint endpoint(address, hp.port);
-  acceptor_.open(endpoint.protocol(), ec);
-  if (!ec) acceptor_.set_option(tcp::acceptor::reuse_address(true), ec);
-  if (!ec) acceptor_.bind(endpoint, ec);
-  if (!ec) acceptor_.listen(16, ec);
-  if (ec) throw ConfigError("--control " + host_port + ": " + ec.message());
+  listen_on(acceptor_, hp, "--control", 16);
   accept_next();
 }
 

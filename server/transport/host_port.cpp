@@ -27,4 +27,17 @@ bool is_loopback(const std::string& host) {
   return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
 }
 
+void listen_on(boost::asio::ip::tcp::acceptor& acceptor, const HostPort& where, const std::string& option, int backlog) {
+  using boost::asio::ip::tcp;
+  boost::system::error_code ec;
+  const auto address = boost::asio::ip::make_address(where.host == "localhost" ? "127.0.0.1" : where.host, ec);
+  if (ec) throw ConfigError(option + ": '" + where.host + "' is not an IP address");
+  const tcp::endpoint endpoint(address, where.port);
+  acceptor.open(endpoint.protocol(), ec);
+  if (!ec) acceptor.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) acceptor.bind(endpoint, ec);
+  if (!ec) acceptor.listen(backlog, ec);
+  if (ec) throw ConfigError(option + " " + where.host + ":" + std::to_string(where.port) + ": " + ec.message());
+}
+
 }  // namespace hilbench

@@ -24,16 +24,7 @@ using boost::asio::ip::tcp;
 class TcpTransport final : public SerialTransport {
  public:
   TcpTransport(boost::asio::io_context& io, const std::string& host_port) : io_(io), acceptor_(io), client_(io) {
-    const HostPort hp = parse_host_port(host_port, "--tcp");
-    boost::system::error_code ec;
-    const auto address = boost::asio::ip::make_address(hp.host == "localhost" ? "127.0.0.1" : hp.host, ec);
-    if (ec) throw ConfigError("--tcp: '" + hp.host + "' is not an IP address");
-    const tcp::endpoint endpoint(address, hp.port);
-    acceptor_.open(endpoint.protocol(), ec);
-    if (!ec) acceptor_.set_option(tcp::acceptor::reuse_address(true), ec);
-    if (!ec) acceptor_.bind(endpoint, ec);
-    if (!ec) acceptor_.listen(4, ec);
-    if (ec) throw ConfigError("--tcp " + host_port + ": " + ec.message());
+    listen_on(acceptor_, parse_host_port(host_port, "--tcp"), "--tcp", 4);
   }
   ~TcpTransport() override { stop(); }
 
