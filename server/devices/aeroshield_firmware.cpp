@@ -165,13 +165,8 @@ void AeroShieldFirmware::cycle(McuPorts& ports, CycleIo& io) {
   const std::uint32_t control_time = ports.micros(io.t);
 
   const FaultSet& faults = ports.faults();
-  if (faults.generation() != faults_seen_) {
-    faults_seen_ = faults.generation();
-    live_i2c_.reset();
-    if (const ActiveFault* delay = faults.find("i2c_delay")) live_i2c_ = JitterSpec::parse(delay->specs.at("spec"), 0.0, "fault i2c_delay.spec");
-    if (!faults.active("sensor_stuck")) stuck_angle_.reset();
-  }
-  const double i2c_us = std::max(0.0, (live_i2c_ ? *live_i2c_ : i2c_duration_).draw_us(ports.rng()));
+  if (!faults.active("sensor_stuck")) stuck_angle_.reset();
+  const double i2c_us = std::max(0.0, live_i2c_.get(faults, i2c_duration_).draw_us(ports.rng()));
   io.sensor_instant = io.t + from_us(i2c_us * timing_.i2c_sample_fraction);
   sample_magnet(ports, io.sensor_instant);
   const PlantSimulator& plant = ports.plant_at(io.sensor_instant);

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 
+#include "faults/fault_set.hpp"
 #include "mcu/device_firmware.hpp"
 #include "mcu/jitter_spec.hpp"
 #include "plant/sensors/as5600.hpp"
@@ -76,8 +77,7 @@ class AeroShieldFirmware final : public DeviceFirmware {
   std::uint32_t previous_time_ = 0;
   std::uint8_t pwm_ = 0;
   std::optional<std::uint16_t> stuck_angle_;  // the reading a sensor_stuck fault froze
-  std::uint64_t faults_seen_ = ~0ull;
-  std::optional<JitterSpec> live_i2c_;       // an i2c_delay fault's spec
+  LiveSpec live_i2c_{"i2c_delay"};
 };
 
 }  // namespace hilbench

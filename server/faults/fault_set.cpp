@@ -123,4 +123,13 @@ nlohmann::json FaultSet::to_json() const {
   return out;
 }
 
+const JitterSpec& LiveSpec::get(const FaultSet& faults, const JitterSpec& otherwise) {
+  if (faults.generation() != seen_) {
+    seen_ = faults.generation();
+    spec_.reset();
+    if (const ActiveFault* fault = faults.find(fault_)) spec_ = JitterSpec::parse(fault->specs.at("spec"), 0.0, "fault " + fault_ + ".spec");
+  }
+  return spec_ ? *spec_ : otherwise;
+}
+
 }  // namespace hilbench

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mcu/jitter_spec.hpp"
+
 namespace hilbench {
 
 struct FaultParameter {
@@ -51,6 +53,22 @@ class FaultSet {
  private:
   std::map<std::string, ActiveFault> active_;
   std::uint64_t generation_ = 0;
+};
+
+// A fault's SPEC parameter as a JitterSpec, re-parsed only when the fault set changes (the hot paths
+// that use it run once per command).
+class LiveSpec {
+ public:
+  explicit LiveSpec(std::string fault) : fault_(std::move(fault)) {}
+  // The fault's spec while it is active, else `otherwise`.
+  [[nodiscard]] const JitterSpec& get(const FaultSet& faults, const JitterSpec& otherwise);
+  [[nodiscard]] bool active(const FaultSet& faults) { return &get(faults, none_) != &none_; }
+
+ private:
+  std::string fault_;
+  std::uint64_t seen_ = ~0ull;
+  std::optional<JitterSpec> spec_;
+  JitterSpec none_;
 };
 
 }  // namespace hilbench

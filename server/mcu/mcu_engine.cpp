@@ -180,13 +180,7 @@ const FaultSet& McuEngine::faults() const {
 
 void McuEngine::maybe_schedule_cycle() {
   if (cycle_scheduled_ || !serial_open_ || rx_.available() < command_size_) return;
-  if (faults().generation() != faults_seen_) {
-    faults_seen_ = faults().generation();
-    const ActiveFault* live = faults().find("loop_jitter");
-    live_poll_delay_.reset();
-    if (live != nullptr) live_poll_delay_ = JitterSpec::parse(live->specs.at("spec"), 0.0, "fault loop_jitter.spec");
-  }
-  const JitterSpec& delay = live_poll_delay_ ? *live_poll_delay_ : poll_delay_;
+  const JitterSpec& delay = live_poll_delay_.get(faults(), poll_delay_);
   const BenchNs complete = rx_.peek(command_size_ - 1).arrival;
   const BenchNs poll = complete + from_us(delay.draw_us(rng_));
   schedule(std::max(poll, mcu_free_at_), {Event::Kind::loop_cycle, 0});

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "device_firmware.hpp"
+#include "faults/fault_set.hpp"
 #include "jitter_spec.hpp"
 #include "packet_record.hpp"
 #include "protocol/packet_codec.hpp"
@@ -113,8 +114,7 @@ class McuEngine final : private McuPorts {
   RandomSource rng_;
   JitterSpec poll_delay_;
   const FaultSet* faults_ = nullptr;
-  std::uint64_t faults_seen_ = ~0ull;  // FaultSet generation the live loop-jitter spec was read at
-  std::optional<JitterSpec> live_poll_delay_;
+  LiveSpec live_poll_delay_{"loop_jitter"};
   long baud_;
   BenchNs byte_time_;
   RxLine rx_;

@@ -375,14 +375,12 @@ std::vector<std::uint8_t> ServeSession::wire_in(std::span<const std::uint8_t> by
 void ServeSession::wire_out(std::vector<ScheduledByte>& bytes) {
   const ActiveFault* drop = faults_.find("tx_drop");
   const ActiveFault* corrupt = faults_.find("tx_corrupt");
-  const ActiveFault* delay = faults_.find("reply_delay");
-  if (drop == nullptr && corrupt == nullptr && delay == nullptr) return;
-  std::optional<JitterSpec> delay_spec;
-  if (delay != nullptr) delay_spec = JitterSpec::parse(delay->specs.at("spec"), 0.0, "fault reply_delay.spec");
+  const bool delayed = reply_delay_.active(faults_);
+  if (drop == nullptr && corrupt == nullptr && !delayed) return;
   BenchNs shift = -1, previous = 0;
   for (auto& b : bytes) {
     // One delay per reply (drawn at its first byte); order and spacing are kept.
-    if (delay_spec && shift < 0) shift = from_us(delay_spec->draw_us(fault_rng_));
+    if (delayed && shift < 0) shift = from_us(reply_delay_.get(faults_, JitterSpec()).draw_us(fault_rng_));
     if (shift > 0) b.release = std::max(previous, b.release + shift);
     previous = b.release;
     if (b.completes) shift = -1;

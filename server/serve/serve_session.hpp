@@ -70,6 +70,7 @@ class ServeSession {
   FaultSet faults_;
   RandomSource fault_rng_;  // wire faults: their own stream of the --seed generator
   std::uint64_t wire_dropped_ = 0, wire_corrupted_ = 0;
+  LiveSpec reply_delay_{"reply_delay"};
   std::int64_t epoch_ns_;
   std::recursive_mutex mutex_;  // engine and plant; the control channel shares it
   std::atomic<std::uint64_t> packets_sent_{0};
