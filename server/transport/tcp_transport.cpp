@@ -23,7 +23,7 @@ using boost::asio::ip::tcp;
 
 class TcpTransport final : public SerialTransport {
  public:
-  TcpTransport(boost::asio::io_context& io, const std::string& host_port) : io_(io), acceptor_(io), client_(io) {
+  TcpTransport(boost::asio::io_context& io, const std::string& host_port) : acceptor_(io), client_(io) {
     listen_on(acceptor_, parse_host_port(host_port, "--tcp"), "--tcp", 4);
   }
   ~TcpTransport() override { stop(); }
@@ -93,7 +93,6 @@ class TcpTransport final : public SerialTransport {
         });
   }
 
-  boost::asio::io_context& io_;
   tcp::acceptor acceptor_;
   tcp::socket client_;
   TransportHandlers handlers_;
