@@ -1,6 +1,7 @@
 // Lockstep speed: simulated seconds per wall second of the scenario loop (boot packet to last sample),
 // best of N runs, for
-//   (a) the AeroShield PID scenario with the in-process controller (fixtures/scenarios/aeroshield-pid-steps.json),
+//   (a) the AeroShield PID scenario with the in-process controller (fixtures/scenarios/aeroshield-pid-steps.json,
+//       which integrates with RK4 at 2 ms; (a') is the same on the preset's CVODE),
 //   (b) the Furuta LQR scenario (fixtures/scenarios/furuta-lqr-balance.json),
 //   (c) the external Python client (clients/python/examples/pid.py) over a real pty at 100 Hz,
 // plus the bare session: one command through the MemoryTransport, no controller, no trace.
@@ -76,6 +77,14 @@ int main(int argc, char** argv) {
   std::printf("bare session (MemoryTransport, 20 ms host period): %.2f us per command\n\n", bare_session_us_per_command(20000));
   std::printf("| scenario | simulated | loop wall (best of %d) | x real time | target |\n|---|---|---|---|---|\n", repeats);
   row("(a) aeroshield-pid-steps, in-process PID, 50 Hz", run_scenario(scenarios / "aeroshield-pid-steps.json", repeats), 5000);
+  test::TempDir cvode_dir;
+  {
+    // The same scenario on the preset's own CVODE settings: what a scenario costs without the override.
+    nlohmann::json s;
+    std::ifstream(scenarios / "aeroshield-pid-steps.json") >> s;
+    s.erase("overrides");
+    row("(a') the same on the preset's CVODE (no override)", run_scenario(cvode_dir.write("pid-cvode.json", s.dump()), repeats), 0);
+  }
   row("(b) furuta-lqr-balance, in-process LQR, 200 Hz", run_scenario(scenarios / "furuta-lqr-balance.json", repeats), 0);
   // (c): the shipped external-host scenario at 100 Hz.
   test::TempDir dir;

@@ -38,12 +38,13 @@ EnergySwingUp::EnergySwingUp(const EnergySwingUpConfig& c) : config_(c) {
   require(positive(c.u_max), "swing_up.u_max: must be > 0");
   require(c.coupling_sign == 1.0 || c.coupling_sign == -1.0, "swing_up.coupling_sign: must be +1 or -1");
   require(std::isfinite(c.energy_target_j), "swing_up.energy_target_j: must be finite");
+  require(std::isfinite(c.arm_damping) && c.arm_damping >= 0.0, "swing_up.arm_damping: must be >= 0");
 }
 
-double EnergySwingUp::command(double alpha, double alpha_dot) const {
+double EnergySwingUp::command(double alpha, double alpha_dot, double theta_dot) const {
   const double e = pendulum_energy(config_.pendulum, alpha, alpha_dot);
   const double s = alpha_dot * std::cos(alpha) >= 0.0 ? 1.0 : -1.0;
-  const double u = config_.gain * config_.coupling_sign * (config_.energy_target_j - e) * s;
+  const double u = config_.gain * config_.coupling_sign * (config_.energy_target_j - e) * s - config_.arm_damping * theta_dot;
   return std::clamp(u, -config_.u_max, config_.u_max);
 }
 
@@ -79,7 +80,7 @@ double SwingUpLqr::update(const FurutaState& x) {
   }
   switch (mode_) {
     case Mode::swing_up:
-      return swing_up_.command(x.alpha, x.alpha_dot);
+      return swing_up_.command(x.alpha, x.alpha_dot, x.theta_dot);
     case Mode::coast:
       return 0.0;
     case Mode::balance: {

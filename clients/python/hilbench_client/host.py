@@ -122,14 +122,11 @@ class AeroShieldHost:
     def _read_packet(self, head, what):
         size = self.layout.telemetry.size
         data = bytearray(head)
-        deadline = time.monotonic() + self.timeout
-        while len(data) < size:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                break
-            self.port.timeout = left
+        if len(data) < size:
+            # One read: pyserial itself waits up to port.timeout (self.timeout, set at open and restored
+            # after the banner) for all the bytes. Do not set port.timeout per packet: pyserial's setter
+            # reconfigures the port (tcgetattr + tcsetattr) each time, which doubled the cost of a step.
             data += self.port.read(size - len(data))
-        self.port.timeout = self.timeout
         if not data:
             raise ReplyTimeoutError(
                 f"timeout: no reply within {self.timeout:g} s on {self.url} (0 of {size} bytes) waiting for "
