@@ -42,7 +42,10 @@ EnergySwingUp::EnergySwingUp(const EnergySwingUpConfig& c) : config_(c) {
 }
 
 double EnergySwingUp::command(double alpha, double alpha_dot, double theta_dot) const {
-  const double e = pendulum_energy(config_.pendulum, alpha, alpha_dot);
+  return command_at_energy(pendulum_energy(config_.pendulum, alpha, alpha_dot), alpha, alpha_dot, theta_dot);
+}
+
+double EnergySwingUp::command_at_energy(double e, double alpha, double alpha_dot, double theta_dot) const {
   const double s = alpha_dot * std::cos(alpha) >= 0.0 ? 1.0 : -1.0;
   const double u = config_.gain * config_.coupling_sign * (config_.energy_target_j - e) * s - config_.arm_damping * theta_dot;
   return std::clamp(u, -config_.u_max, config_.u_max);
@@ -67,7 +70,8 @@ void SwingUpLqr::reset() {
 double SwingUpLqr::update(const FurutaState& x) {
   const double alpha = wrap_angle(x.alpha);
   const double distance = std::abs(alpha);
-  const double energy_error = pendulum_energy(config_.swing_up.pendulum, x.alpha, x.alpha_dot) - config_.swing_up.energy_target_j;
+  const double energy = config_.energy ? config_.energy(x) : pendulum_energy(config_.swing_up.pendulum, x.alpha, x.alpha_dot);
+  const double energy_error = energy - config_.swing_up.energy_target_j;
   if (mode_ == Mode::balance && distance > config_.drop_angle_rad) mode_ = Mode::swing_up;
   if (mode_ != Mode::balance) {
     if (distance < config_.catch_angle_rad && std::abs(energy_error) < config_.catch_energy_band_j) {
@@ -80,7 +84,7 @@ double SwingUpLqr::update(const FurutaState& x) {
   }
   switch (mode_) {
     case Mode::swing_up:
-      return swing_up_.command(x.alpha, x.alpha_dot, x.theta_dot);
+      return swing_up_.command_at_energy(energy, x.alpha, x.alpha_dot, x.theta_dot);
     case Mode::coast:
       return 0.0;
     case Mode::balance: {

@@ -17,6 +17,7 @@
 // the pendulum coasts up, catch (balancing law) once |wrap(α)| < catch_angle and |E - E_up| is inside
 // the energy window; back to swing-up when |wrap(α)| exceeds drop_angle.
 #include <Eigen/Dense>
+#include <functional>
 #include <limits>
 
 namespace hilbench::controllers {
@@ -27,6 +28,10 @@ struct PendulumParams {
   double inertia_com_kg_m2 = 0.0;   // about the centre of mass, about the pendulum's own axis
   double gravity_m_s2 = 9.81;
   [[nodiscard]] double inertia_pivot() const { return inertia_com_kg_m2 + mass_kg * com_length_m * com_length_m; }
+};
+
+struct FurutaState {
+  double theta = 0, alpha = 0, theta_dot = 0, alpha_dot = 0;
 };
 
 // Wraps to (-π, π].
@@ -50,15 +55,14 @@ class EnergySwingUp {
  public:
   explicit EnergySwingUp(const EnergySwingUpConfig& config);  // throws std::invalid_argument
   [[nodiscard]] double command(double alpha, double alpha_dot, double theta_dot = 0.0) const;
+  // The same law for an energy the caller measured its own way (e.g. the whole arm + pendulum energy).
+  [[nodiscard]] double command_at_energy(double energy, double alpha, double alpha_dot, double theta_dot) const;
   [[nodiscard]] const EnergySwingUpConfig& config() const { return config_; }
 
  private:
   EnergySwingUpConfig config_;
 };
 
-struct FurutaState {
-  double theta = 0, alpha = 0, theta_dot = 0, alpha_dot = 0;
-};
 
 struct SwingUpLqrConfig {
   EnergySwingUpConfig swing_up;
@@ -69,6 +73,9 @@ struct SwingUpLqrConfig {
   double coast_angle_rad = 0.45;   // seed_000: the swing-up shuts off at 0.45 rad
   double drop_angle_rad = 0.8;     // catch lost: back to swing-up
   double catch_energy_band_j = std::numeric_limits<double>::infinity();  // |E - E_up| window for the catch
+  // The energy the law regulates; empty: the pendulum's own (pendulum_energy). seed_000 §4.3 regulates the
+  // total arm + pendulum energy instead, so that spinning the arm counts as energy and is braked.
+  std::function<double(const FurutaState&)> energy;
   // The arm reference for the balancing law: the arm angle at the catch (the arm may have turned several
   // times while swinging; regulating back to 0 would throw the pendulum off), or a fixed theta_ref.
   bool hold_arm_at_catch = true;

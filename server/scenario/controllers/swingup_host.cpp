@@ -4,7 +4,11 @@
 //    "design": {...} | "K": [...],                        the catch gain, as for "lqr"
 //    "swing": {"gain": 40, "u_max": 3, "coupling_sign": -1, "arm_damping": 0},
 //    "pendulum": {"mass_kg", "com_length_m", "inertia_com_kg_m2", "gravity_m_s2"},   default: the plant file's
-//    "u_max": 3, "catch_angle_rad": 0.35, "coast_angle_rad": 0.45, "drop_angle_rad": 0.8, "catch_energy_band_j": ...}
+//    "u_max": 3, "catch_angle_rad": 0.35, "coast_angle_rad": 0.45, "drop_angle_rad": 0.8, "catch_energy_band_j": ...,
+//    "energy": "pendulum" | "total"}            the energy the swing law regulates (default: the pendulum's own)
+#include <array>
+#include <memory>
+
 #include "controllers/swing_up.hpp"
 #include "lqr_gain.hpp"
 #include "plant/config_error.hpp"
@@ -42,6 +46,26 @@ controllers::PendulumParams pendulum(const ControllerContext& ctx) {
   return p;
 }
 
+// "energy": "total": the host's nominal plant model (the plant file) gives the whole arm + pendulum
+// energy of the measured state, as seed_000's totalEnergy does. The model is shared by the law's closure.
+std::function<double(const controllers::FurutaState&)> total_energy(const ControllerContext& ctx) {
+  auto plant = std::make_shared<PlantDefinition>(ctx.load_plant(ctx.scenario.plant));
+  const auto specs = plant->model->state_specs();
+  if (specs.size() != 4) throw ConfigError(ctx.where + ".energy: \"total\" needs a plant with the four states θ, θ̇, α, α̇");
+  std::array<int, 4> slot{};  // plant state i <- FurutaState member slot[i]
+  for (std::size_t i = 0; i < 4; ++i) {
+    const std::string& n = specs[i].name;
+    slot[i] = n.starts_with("theta_dot") ? 2 : n.starts_with("alpha_dot") ? 3 : n.starts_with("theta") ? 0 : n.starts_with("alpha") ? 1 : -1;
+    if (slot[i] < 0) throw ConfigError(ctx.where + ".energy: plant state \"" + n + "\" is not one of θ, θ̇, α, α̇");
+  }
+  return [plant, slot](const controllers::FurutaState& x) {
+    const std::array<double, 4> members{x.theta, x.alpha, x.theta_dot, x.alpha_dot};
+    std::array<double, 4> state{};
+    for (std::size_t i = 0; i < 4; ++i) state[i] = members[static_cast<std::size_t>(slot[i])];
+    return plant->model->mechanical_energy(state);
+  };
+}
+
 controllers::SwingUpLqrConfig config(const ControllerContext& ctx, const LqrGain& gain) {
   const auto& s = ctx.section;
   const std::string& w = ctx.where;
@@ -63,6 +87,11 @@ controllers::SwingUpLqrConfig config(const ControllerContext& ctx, const LqrGain
   c.coast_angle_rad = section_number(s, "coast_angle_rad", c.coast_angle_rad, w);
   c.drop_angle_rad = section_number(s, "drop_angle_rad", c.drop_angle_rad, w);
   c.catch_energy_band_j = section_number(s, "catch_energy_band_j", c.catch_energy_band_j, w);
+  if (s.contains("energy")) {
+    const std::string kind = require_string(s, "energy", w);
+    if (kind == "total") c.energy = total_energy(ctx);
+    else if (kind != "pendulum") throw ConfigError(w + ".energy: expected \"pendulum\" or \"total\", got \"" + kind + "\"");
+  }
   return c;
 }
 
@@ -102,7 +131,7 @@ class SwingUpHost final : public HostController {
 const bool registered = ControllerRegistry::instance().add(
     {"swingup_lqr", "energy swing-up and LQR catch for a rotary pendulum (clients/cpp SwingUpLqr)",
      {"state", "design", "K", "swing", "pendulum", "u_max", "catch_angle_rad", "coast_angle_rad", "drop_angle_rad",
-      "catch_energy_band_j"},
+      "catch_energy_band_j", "energy"},
      [](const ControllerContext& ctx) -> std::unique_ptr<HostController> { return std::make_unique<SwingUpHost>(ctx); }});
 
 }  // namespace
