@@ -38,16 +38,15 @@ EnergySwingUp::EnergySwingUp(const EnergySwingUpConfig& c) : config_(c) {
   require(positive(c.u_max), "swing_up.u_max: must be > 0");
   require(c.coupling_sign == 1.0 || c.coupling_sign == -1.0, "swing_up.coupling_sign: must be +1 or -1");
   require(std::isfinite(c.energy_target_j), "swing_up.energy_target_j: must be finite");
-  require(std::isfinite(c.arm_damping) && c.arm_damping >= 0.0, "swing_up.arm_damping: must be >= 0");
 }
 
-double EnergySwingUp::command(double alpha, double alpha_dot, double theta_dot) const {
-  return command_at_energy(pendulum_energy(config_.pendulum, alpha, alpha_dot), alpha, alpha_dot, theta_dot);
+double EnergySwingUp::command(double alpha, double alpha_dot) const {
+  return command_at_energy(pendulum_energy(config_.pendulum, alpha, alpha_dot), alpha, alpha_dot);
 }
 
-double EnergySwingUp::command_at_energy(double e, double alpha, double alpha_dot, double theta_dot) const {
+double EnergySwingUp::command_at_energy(double e, double alpha, double alpha_dot) const {
   const double s = alpha_dot * std::cos(alpha) >= 0.0 ? 1.0 : -1.0;
-  const double u = config_.gain * config_.coupling_sign * (config_.energy_target_j - e) * s - config_.arm_damping * theta_dot;
+  const double u = config_.gain * config_.coupling_sign * (config_.energy_target_j - e) * s;
   return std::clamp(u, -config_.u_max, config_.u_max);
 }
 
@@ -84,7 +83,7 @@ double SwingUpLqr::update(const FurutaState& x) {
   }
   switch (mode_) {
     case Mode::swing_up:
-      return swing_up_.command_at_energy(energy, x.alpha, x.alpha_dot, x.theta_dot);
+      return swing_up_.command_at_energy(energy, x.alpha, x.alpha_dot);
     case Mode::coast:
       return 0.0;
     case Mode::balance: {

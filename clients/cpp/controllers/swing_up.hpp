@@ -44,19 +44,14 @@ struct EnergySwingUpConfig {
   double u_max = 0.0;          // |u| limit (> 0)
   double coupling_sign = -1.0; // σ, +1 or -1 (see above)
   double energy_target_j = 0.0;  // E_up; 0 is the upright rest energy
-  // Arm-speed damping during the swing (command units per rad/s, >= 0): u -= k_d θ̇ before the limit.
-  // Bang-bang pumping drives a voltage-controlled arm into a steady spin; at a few rad/s the centrifugal
-  // term (I2yy + m l²) θ̇² sin α cos α outweighs gravity near horizontal and caps the energy the pendulum
-  // can reach short of upright. Damping the arm keeps θ̇ small enough for the swing to reach the top.
-  double arm_damping = 0.0;
 };
 
 class EnergySwingUp {
  public:
   explicit EnergySwingUp(const EnergySwingUpConfig& config);  // throws std::invalid_argument
-  [[nodiscard]] double command(double alpha, double alpha_dot, double theta_dot = 0.0) const;
+  [[nodiscard]] double command(double alpha, double alpha_dot) const;
   // The same law for an energy the caller measured its own way (e.g. the whole arm + pendulum energy).
-  [[nodiscard]] double command_at_energy(double energy, double alpha, double alpha_dot, double theta_dot) const;
+  [[nodiscard]] double command_at_energy(double energy, double alpha, double alpha_dot) const;
   [[nodiscard]] const EnergySwingUpConfig& config() const { return config_; }
 
  private:

@@ -2,7 +2,7 @@
 // rotary pendulum whose states are, in order, θ, θ̇, α, α̇ (α = 0 upright).
 //   {"type": "swingup_lqr", "period_s": 0.005, "state": ["theta", "theta_dot", "alpha", "alpha_dot"],
 //    "design": {...} | "K": [...],                        the catch gain, as for "lqr"
-//    "swing": {"gain": 40, "u_max": 3, "coupling_sign": -1, "arm_damping": 0},
+//    "swing": {"gain": 40, "u_max": 3, "coupling_sign": -1},
 //    "pendulum": {"mass_kg", "com_length_m", "inertia_com_kg_m2", "gravity_m_s2"},   default: the plant file's
 //    "u_max": 3, "catch_angle_rad": 0.35, "coast_angle_rad": 0.45, "drop_angle_rad": 0.8, "catch_energy_band_j": ...,
 //    "energy": "pendulum" | "total"}            the energy the swing law regulates (default: the pendulum's own)
@@ -74,12 +74,11 @@ controllers::SwingUpLqrConfig config(const ControllerContext& ctx, const LqrGain
   c.swing_up.pendulum = pendulum(ctx);
   if (!s.contains("swing") || !s.at("swing").is_object()) throw ConfigError(w + ".swing: missing object {gain, u_max, coupling_sign}");
   const auto& sw = s.at("swing");
-  reject_unknown_keys(sw, {"gain", "u_max", "coupling_sign", "energy_target_j", "arm_damping"}, w + ".swing");
+  reject_unknown_keys(sw, {"gain", "u_max", "coupling_sign", "energy_target_j"}, w + ".swing");
   c.swing_up.gain = section_number(sw, "gain", 0.0, w + ".swing");
   c.swing_up.u_max = section_number(sw, "u_max", 0.0, w + ".swing");
   c.swing_up.coupling_sign = section_number(sw, "coupling_sign", -1.0, w + ".swing");
   c.swing_up.energy_target_j = section_number(sw, "energy_target_j", 0.0, w + ".swing");
-  c.swing_up.arm_damping = section_number(sw, "arm_damping", 0.0, w + ".swing");
   // Kx is in plant order [θ, θ̇, α, α̇]; the balancing law wants [θ - θref, wrap(α), θ̇, α̇].
   c.k_catch = Eigen::RowVector4d(gain.K[0], gain.K[2], gain.K[1], gain.K[3]);
   c.u_max = section_number(s, "u_max", c.swing_up.u_max, w);
