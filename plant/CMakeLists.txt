@@ -15,6 +15,7 @@ add_library(hilbench_plant OBJECT
   zoh_run.cpp
   models/aeroshield_model.cpp
   models/furuta_seed000_model.cpp
+  models/furuta_seed001_model.cpp
   models/furuta_seed004_model.cpp
   models/balboa_seed002_model.cpp
   analysis/operating_point_lookup.cpp

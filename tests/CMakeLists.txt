@@ -21,6 +21,7 @@ hilbench_test(test_protocol protocol/packet_layout_test.cpp protocol/packet_code
 hilbench_test(test_mcu mcu/mcu_engine_test.cpp mcu/uart_lines_test.cpp mcu/jitter_spec_test.cpp mcu/uart_baud_mismatch_test.cpp)
 hilbench_test(test_serve serve/serve_protocol_test.cpp serve/serve_bad_input_test.cpp serve/serve_modes_test.cpp serve/control_channel_test.cpp serve/fault_injection_test.cpp serve/memory_transport_test.cpp serve/encoder_motor_firmware_test.cpp)
 hilbench_test(test_furuta plant/furuta_seed000_test.cpp cli/linearize_lqr_test.cpp)
+hilbench_test(test_furuta_seed001 plant/furuta_seed001_test.cpp)
 hilbench_test(test_furuta_seed004 plant/furuta_seed004_test.cpp)
 hilbench_test(test_scenario scenario/scenario_cli_test.cpp scenario/metrics_test.cpp)
 hilbench_test(test_balboa plant/balboa_seed002_test.cpp serve/balboa_text_firmware_test.cpp serve/balboa_serve_test.cpp)
