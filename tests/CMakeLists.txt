@@ -8,11 +8,18 @@ target_link_libraries(hilbench_test_support PUBLIC hilbench_server nlohmann_json
 add_dependencies(hilbench_test_support hilbench)
 
 # One test executable per area; each test is registered with CTest individually.
+# hilbench_test(NAME SOURCES... [REAL_TIME]): REAL_TIME tests close a loop against the wall clock (a host
+# at 100 Hz for 10 s); they run alone (RUN_SERIAL) so that -j2 neighbours cannot starve them.
 function(hilbench_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "REAL_TIME" "" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(arg_REAL_TIME)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
 hilbench_test(test_plant plant/aeroshield_physics_test.cpp plant/plant_file_test.cpp plant/integrator_test.cpp plant/as5600_test.cpp plant/scheduled_disturbance_test.cpp)
@@ -25,7 +32,7 @@ hilbench_test(test_furuta_seed001 plant/furuta_seed001_test.cpp)
 hilbench_test(test_furuta_seed004 plant/furuta_seed004_test.cpp)
 hilbench_test(test_scenario scenario/scenario_cli_test.cpp scenario/metrics_test.cpp)
 hilbench_test(test_balboa plant/balboa_seed002_test.cpp serve/balboa_text_firmware_test.cpp serve/balboa_serve_test.cpp)
-hilbench_test(test_balance serve/pty_balance_test.cpp serve/true_state_monitor.cpp serve/furuta_lqr_host.cpp serve/balboa_rocky_host.cpp ${PROJECT_SOURCE_DIR}/clients/cpp/periodic_timer.cpp)
+hilbench_test(test_balance REAL_TIME serve/pty_balance_test.cpp serve/true_state_monitor.cpp serve/furuta_lqr_host.cpp serve/balboa_rocky_host.cpp ${PROJECT_SOURCE_DIR}/clients/cpp/periodic_timer.cpp)
 
 # A host written with real pyserial (Debian's python3-serial, for the system interpreter).
 find_program(SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -227,7 +227,12 @@ TEST_P(FurutaPtyBalance, LqrOnTheEncoderCountsKeepsItUprightForTenSecondsInRealT
 // The report's design: Q = diag(10, 40, 120, 60), R = 6 on the motor torque (K = −1.2910, −2.9161,
 // −66.3961, −8.4496), applied as the command voltage at 100 Hz. More presets: one line each.
 INSTANTIATE_TEST_SUITE_P(Presets, FurutaPtyBalance,
-                         ::testing::Values(FurutaCase{"furuta-seed000", {10, 40, 120, 60}, 6, {"--input", "arm_torque_nm"}}),
+                         ::testing::Values(FurutaCase{"furuta-seed000", {10, 40, 120, 60}, 6, {"--input", "arm_torque_nm"}},
+                                           // seed 001: the report's Table 3 weights, designed on the volts the host sends
+                                           FurutaCase{"furuta-seed001", {0.01, 0.1, 1000, 100}, 100, {}},
+                                           FurutaCase{"furuta-seed001-simulink", {0.01, 0.1, 1000, 100}, 100, {}},
+                                           // seed 004: "table" (report-numeric cannot catch 0.1 rad on 12 V; see its test)
+                                           FurutaCase{"furuta-seed004-table", {10, 0, 100, 0}, 1, {}}),
                          case_name);
 
 // ---------------------------------------------------------------------------------------------------
