@@ -3,6 +3,18 @@
 add_library(hilbench_termios STATIC transport/termios_speed.cpp)
 target_include_directories(hilbench_termios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The dashboard's page (http/web/*) is compiled into the binary, so the page always matches the server.
+set(HILBENCH_WEB_FILES index.html app.js style.css)
+set(HILBENCH_WEB_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cpp)
+list(TRANSFORM HILBENCH_WEB_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/http/web/ OUTPUT_VARIABLE HILBENCH_WEB_PATHS)
+add_custom_command(
+  OUTPUT ${HILBENCH_WEB_ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${HILBENCH_WEB_ASSETS_CPP} "-DFILES=${HILBENCH_WEB_FILES}"
+          -DBASE=${CMAKE_CURRENT_SOURCE_DIR}/http/web -P ${CMAKE_CURRENT_SOURCE_DIR}/http/embed_assets.cmake
+  DEPENDS ${HILBENCH_WEB_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/http/embed_assets.cmake
+  COMMENT "Embedding the dashboard's page (server/http/web)"
+  VERBATIM)
+
 add_library(hilbench_server OBJECT
   cli/options.cpp
   cli/command.cpp
@@ -31,7 +43,14 @@ add_library(hilbench_server OBJECT
   transport/tcp_transport.cpp
   transport/memory_transport.cpp
   serve/serve_session.cpp
+  control/control_dispatch.cpp
   control/control_server.cpp
+  serve/serve_dashboard.cpp
+  http/dashboard_server.cpp
+  http/http_session.cpp
+  http/websocket_session.cpp
+  http/replay_source.cpp
+  ${HILBENCH_WEB_ASSETS_CPP}
   faults/fault_set.cpp
   commands/input_sequence.cpp
   commands/sim_command.cpp
@@ -61,6 +80,7 @@ add_library(hilbench_server OBJECT
   scenario/run_outputs.cpp
   commands/run_command.cpp
   commands/suite_command.cpp
+  commands/replay_command.cpp
 )
 target_include_directories(hilbench_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(hilbench_server PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -71,3 +91,4 @@ target_link_libraries(hilbench_server PUBLIC hilbench_controllers)
 add_executable(hilbench main.cpp)
 target_link_libraries(hilbench PRIVATE hilbench_server hilbench_plant hilbench_protocol)
 set_target_properties(hilbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+

@@ -40,10 +40,26 @@ add_test(NAME PyserialHost.ExchangesPacketsOverPtyAndTcp
          COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/pyserial_host_test.py $<TARGET_FILE:hilbench>)
 set_tests_properties(PyserialHost.ExchangesPacketsOverPtyAndTcp PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 
+# The web dashboard: its HTTP/WebSocket server (GoogleTest) and the page in a real headless browser
+# (Debian chromium driven by playwright-core, installed from npm into the build tree by the test).
+hilbench_test(test_http http/dashboard_http_test.cpp http/replay_test.cpp http/web_client.cpp http/replay_process.cpp)
+find_program(NODE_EXECUTABLE NAMES node nodejs)
+if(NOT NODE_EXECUTABLE)
+  set(NODE_EXECUTABLE node)  # the test then fails to start, saying so, rather than vanishing
+endif()
+foreach(web_test dashboard replay)
+  add_test(NAME Web.${web_test}
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/${web_test}_test.mjs
+                   --hilbench $<TARGET_FILE:hilbench> --work ${CMAKE_CURRENT_BINARY_DIR}/web --python ${SYSTEM_PYTHON3}
+                   --source ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Web.${web_test} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()
+
 add_subdirectory(clients)
 
 # Benchmarks print numbers; they are built with the tests but not registered with CTest.
-add_executable(bench_timing bench/bench_timing.cpp)
+add_executable(bench_timing bench/bench_timing.cpp http/web_client.cpp)
 target_link_libraries(bench_timing PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support)
 add_executable(bench_lockstep bench/bench_lockstep.cpp)
 target_link_libraries(bench_lockstep PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support)
+

@@ -58,6 +58,9 @@ ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
   s.realtime = !o.has("no-realtime");
   if (auto v = o.find("control")) s.control = *v;
   if (auto v = o.find("control-token")) s.control_token = *v;
+  if (auto v = o.find("http")) s.http = *v;
+  s.http_rate_hz = o.get_double("http-rate");
+  if (!(s.http_rate_hz >= 1 && s.http_rate_hz <= 1000)) throw cli::UsageError("hilbench serve: --http-rate: expected 1..1000 frames per second");
   s.faults = o.all("fault");
   return s;
 }
@@ -81,14 +84,17 @@ const bool registered = cli::CommandRegistry::instance().add({
     .summary = "be the device: serve the MCU protocol on a pty, tty or TCP port",
     .synopsis = "[--plant NAME] [--link PATH | --attach TTY | --tcp HOST:PORT] [--baud N|auto] [--boot-ms MS]\n"
                 "       [--no-reset-on-open] [--clock real|lockstep] [--ts S] [--seed N] [--micros-start US]\n"
-                "       [--record FILE.csv] [--i2c-us US] [--i2c-jitter SPEC] [--loop-jitter SPEC] [--pwm saturate|avr]",
+                "       [--record FILE.csv] [--i2c-us US] [--i2c-jitter SPEC] [--loop-jitter SPEC] [--pwm saturate|avr]\n"
+                "       [--control HOST:PORT] [--control-token TOKEN] [--http HOST:PORT] [--http-rate HZ]",
     .description =
         "Prints 'ready <link> -> <slave> (<plant>, <baud> baud)' when serving, then serves until SIGINT or SIGTERM.\n"
         "Like a USB Arduino, the MCU resets when a host opens the port: boot takes --boot-ms, then the banner\n"
         "line and one packet. Each 4-byte command is answered by one telemetry packet, with the real device's\n"
         "timing (wire time at the baud rate, loop polling, the 546 us I2C read). In lockstep no time is waited:\n"
         "command k is taken to arrive k*ts after the boot packet and the reply is written at once.\n"
-        "SPEC: fixed[:US] | uniform:LO:HI | normal:MEAN:SD[:LO:HI], microseconds, drawn from --seed.",
+        "SPEC: fixed[:US] | uniform:LO:HI | normal:MEAN:SD[:LO:HI], microseconds, drawn from --seed.\n"
+        "--http serves a live web dashboard (open http://HOST:PORT/ in a browser): the device drawn and\n"
+        "plotted, with the potentiometer, taps, faults and reset; the ready line names its address.",
     .options = {{"plant", "NAME", "preset name or plant JSON", "aeroshield"},
                 {"link", "PATH", "symlink to the new pty's slave (default ./<plant>.tty)", ""},
                 {"attach", "TTY", "use an existing serial device instead of a new pty", ""},
@@ -107,6 +113,8 @@ const bool registered = cli::CommandRegistry::instance().add({
                 {"pwm", "MODE", "percent -> PWM: saturate (seed text) or avr (published sketch wrap-around)", "saturate"},
                 {"control", "HOST:PORT", "JSON control channel (127.0.0.1:0 picks a free port; the ready line names it)", ""},
                 {"control-token", "TOKEN", "required in every control request; needed to bind beyond loopback", ""},
+                {"http", "HOST:PORT", "live web dashboard (127.0.0.1:0 picks a free port; beyond loopback needs --control-token)", ""},
+                {"http-rate", "HZ", "dashboard state frames per second", "60"},
                 {"fault", "NAME:K=V,...", "inject a fault from the start (see the README's fault table)", "", true},
                 {"integrator", "cvode|rk4", "the plant's integrator (default: the plant file's)", ""},
                 {"no-realtime", "", "do not ask for SCHED_FIFO or lock memory", ""}},

@@ -43,7 +43,7 @@ class ControlServer::Connection : public std::enable_shared_from_this<Connection
           line_ += c;
           if (line_.size() > kMaxLine) {
             // Answer at once and drop the rest of the line, so a client cannot make us buffer without bound.
-            ++server_.errors_;
+            server_.dispatcher_.count_error();
             reply({{"ok", false}, {"error", "line over 65536 bytes (requests are one JSON object per line)"}});
             line_.clear();
             overlong_ = true;
@@ -77,10 +77,10 @@ class ControlServer::Connection : public std::enable_shared_from_this<Connection
   std::deque<std::string> outbox_;
 };
 
-ControlServer::ControlServer(boost::asio::io_context& io, const std::string& host_port, std::string token, Handler handler)
-    : acceptor_(io), token_(std::move(token)), handler_(std::move(handler)) {
+ControlServer::ControlServer(boost::asio::io_context& io, const std::string& host_port, ControlDispatcher& dispatcher)
+    : acceptor_(io), dispatcher_(dispatcher) {
   const HostPort hp = parse_host_port(host_port, "--control");
-  if (!is_loopback(hp.host) && token_.empty()) {
+  if (!is_loopback(hp.host) && !dispatcher_.requires_token()) {
     throw ConfigError("--control " + host_port + ": binding to a non-loopback address needs --control-token TOKEN");
   }
   listen_on(acceptor_, hp, "--control", 16);
@@ -113,42 +113,6 @@ void ControlServer::accept_next() {
     }
     accept_next();
   });
-}
-
-nlohmann::json ControlServer::respond(const std::string& line) {
-  ++requests_;
-  nlohmann::json request;
-  try {
-    request = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
-    ++errors_;
-    return {{"ok", false}, {"error", "malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what()}};
-  }
-  if (!request.is_object()) {
-    ++errors_;
-    return {{"ok", false}, {"error", "expected a JSON object per line, got " + request.dump()}};
-  }
-  if (!token_.empty()) {
-    const auto it = request.find("token");
-    if (it == request.end() || !it->is_string() || it->get<std::string>() != token_) {
-      ++refused_;
-      return {{"ok", false}, {"error", it == request.end() ? "refused: missing token" : "refused: wrong token"}};
-    }
-    request.erase("token");
-  } else {
-    request.erase("token");  // harmless when no token is configured
-  }
-  try {
-    nlohmann::json response = handler_(request);
-    response["ok"] = true;
-    return response;
-  } catch (const ConfigError& e) {
-    ++errors_;
-    return {{"ok", false}, {"error", e.what()}};
-  } catch (const std::exception& e) {
-    ++errors_;
-    return {{"ok", false}, {"error", std::string("internal error: ") + e.what()}};
-  }
 }
 
 }  // namespace hilbench

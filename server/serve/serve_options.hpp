@@ -30,6 +30,8 @@ struct ServeOptions {
   bool realtime = true;      // try SCHED_FIFO + mlockall
   std::string control;       // HOST:PORT of the JSON control channel; "" = off
   std::string control_token;
+  std::string http;          // HOST:PORT of the web dashboard; "" = off
+  double http_rate_hz = 60;  // dashboard state frames per second
   std::vector<std::string> faults;  // --fault name:key=value,...
   // Keys of the plant file's "integrator" object to replace (--integrator, a scenario's overrides).
   nlohmann::json integrator_override = nlohmann::json::object();

@@ -30,6 +30,7 @@ ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& opti
     : io_(io),
       options_(options),
       event_timer_(io),
+      dispatcher_(options.control_token, [this](const nlohmann::json& request) { return control(request); }),
       fault_rng_(options.seed ^ 0x9e3779b97f4a7c15ull),
       epoch_ns_(monotonic_ns()) {
   PlantDefinition definition = load_plant(options.plant);
@@ -76,8 +77,14 @@ ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& opti
     transport_ = make_pty_transport(io_, options_.link, options_.baud);
   }
   if (!options.control.empty()) {
-    control_ = std::make_unique<ControlServer>(io_, options.control, options.control_token,
-                                               [this](const nlohmann::json& request) { return control(request); });
+    control_ = std::make_unique<ControlServer>(io_, options.control, dispatcher_);
+  }
+  if (!options.http.empty()) {
+    // The page's actions go through the control channel's dispatcher: one envelope, one handler.
+    http_ = std::make_unique<DashboardServer>(
+        io_, DashboardOptions{options.http, options.control_token, options.http_rate_hz},
+        DashboardHooks{[this] { return dashboard_info(); }, [this] { return dashboard_frame(); },
+                       [this](nlohmann::json request) { return dispatcher_.respond(std::move(request)); }});
   }
   if (!options.record.empty()) {
     recorder_ = std::make_unique<PacketRecorder>(options.record, protocol_, engine_->record_columns(), epoch_ns_,
@@ -115,7 +122,7 @@ std::string ServeSession::start() {
                      [this](std::span<const std::uint8_t> b, std::int64_t t) { on_received(b, t); }});
   const long baud = options_.baud_auto ? engine_->baud() : options_.baud;
   return "ready " + transport_->describe() + " (" + plant_name_ + ", " + (options_.baud_auto ? "auto, " : "") +
-         std::to_string(baud) + " baud)" + (control_ ? " control " + control_->endpoint() : "");
+         std::to_string(baud) + " baud)" + (http_ ? " http " + http_->endpoint() : "") + (control_ ? " control " + control_->endpoint() : "");
 }
 
 void ServeSession::stop() {
@@ -124,6 +131,7 @@ void ServeSession::stop() {
   boost::system::error_code ignored;
   event_timer_.cancel();
   if (control_) control_->stop();
+  if (http_) http_->stop();
   if (transport_) transport_->stop();
   if (scheduler_) scheduler_->stop();
   // Rows the release thread handed over but the loop has not written yet: write them now, so that the
@@ -156,11 +164,12 @@ nlohmann::json ServeSession::stats_json() {
   j["wire_corrupted"] = wire_corrupted_;
   j["baud_garbled_bytes"] = baud_garbled_bytes_;
   j["host_baud_mismatch"] = mismatched_host_baud_ ? nlohmann::json(*mismatched_host_baud_) : nlohmann::json(nullptr);
-  if (control_) {
-    j["control_requests"] = control_->requests();
-    j["control_refused"] = control_->refused();
-    j["control_errors"] = control_->errors();
+  if (control_ || http_) {
+    j["control_requests"] = dispatcher_.requests();
+    j["control_refused"] = dispatcher_.refused();
+    j["control_errors"] = dispatcher_.errors();
   }
+  if (http_) j["dashboard"] = http_->stats();
   if (scheduler_) {
     const Quantiles l = scheduler_->lateness_us();
     j["last_byte_lateness_us"] = {{"count", l.count}, {"p50", l.p50}, {"p99", l.p99}, {"p999", l.p999}, {"max", l.max}};

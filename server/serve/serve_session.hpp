@@ -12,7 +12,9 @@
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "control/control_dispatch.hpp"
 #include "control/control_server.hpp"
+#include "http/dashboard_server.hpp"
 #include "faults/fault_set.hpp"
 #include "mcu/mcu_engine.hpp"
 #include "mcu/packet_recorder.hpp"
@@ -40,6 +42,10 @@ class ServeSession {
   [[nodiscard]] nlohmann::json stats_json();
   // One control-channel request (already past the envelope checks); ConfigError names what was wrong.
   [[nodiscard]] nlohmann::json control(const nlohmann::json& request);
+  // The web dashboard (--http): what the page describes, and one state frame of the stream. A frame
+  // is sampled on the I/O thread under the engine's lock, never touches the release thread's lock.
+  [[nodiscard]] nlohmann::json dashboard_info();
+  [[nodiscard]] nlohmann::json dashboard_frame();
   [[nodiscard]] std::uint64_t packets_sent() const { return packets_sent_.load(); }
   // For in-process runners (scenarios) between host commands in lockstep, on the session's own thread:
   // the plant (true state, initial-state edits) and the MCU (last command and telemetry bytes).
@@ -74,7 +80,9 @@ class ServeSession {
   std::unique_ptr<TxScheduler> scheduler_;
   std::unique_ptr<PacketRecorder> recorder_;
   boost::asio::steady_timer event_timer_;
+  ControlDispatcher dispatcher_;  // every control request, from the channel or the dashboard
   std::unique_ptr<ControlServer> control_;
+  std::unique_ptr<DashboardServer> http_;
   FaultSet faults_;
   RandomSource fault_rng_;  // wire faults: their own stream of the --seed generator
   std::uint64_t wire_dropped_ = 0, wire_corrupted_ = 0;

@@ -1,7 +1,10 @@
 // Timing benchmark of `hilbench serve` (prints numbers; not a test): for the last byte of each reply,
 // the time it became readable by the host minus its modelled arrival, and the server's own write time
 // minus the model; plus the mean host cycle (command write -> 24th byte read), at 115200 and 250000
-// baud, with and without a CPU hog on the other core. Usage: bench_timing [CYCLES] [--control-poll]
+// baud, with and without a CPU hog on the other core.
+// Usage: bench_timing [CYCLES] [--control-poll] [--dashboard]
+// --dashboard: the web dashboard streams state at 100 Hz over a WebSocket to a connected client all
+// through each run (the client decodes every frame, as the page does).
 // First it measures the floor the OS sets: a bare pty pair, one real-time thread writing one byte at an
 // absolute deadline on the master, the same spinning reader on the slave. No emulator can deliver a byte
 // to the host sooner or with less jitter than this.
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "realtime/realtime_thread.hpp"
+#include "http/web_client.hpp"
 #include "support/control_client.hpp"
 #include "support/serial_host.hpp"
 #include "support/serve_process.hpp"
@@ -36,6 +40,8 @@ namespace {
 struct RunResult {
   Quantiles host_late_us, server_late_us, cycle_ms;
   bool realtime = false;
+  double stream_hz = 0;  // dashboard frames received per second (--dashboard)
+  double frame_cost_us_mean = 0, frame_cost_us_max = 0;  // the server's I/O-thread time per frame
 };
 
 // Reads n bytes: sleeps until shortly before the reply can be complete, then spins on a non-blocking
@@ -115,13 +121,30 @@ Quantiles pty_floor(int samples, double period_s, bool hog) {
   return summarize(late_us);
 }
 
-RunResult run(long baud, int cycles, double period_s, bool hog, bool control_poll) {
+RunResult run(long baud, int cycles, double period_s, bool hog, bool control_poll, bool dashboard) {
   TempDir dir;
   const CpuHog busy(hog);
   std::vector<std::string> args{"--link", (dir / "dev.tty").string(), "--boot-ms", "100", "--baud", "auto", "--record",
                                  (dir / "rec.csv").string()};
   if (control_poll) args.insert(args.end(), {"--control", "127.0.0.1:0"});
+  if (dashboard) args.insert(args.end(), {"--http", "127.0.0.1:0", "--http-rate", "100"});
   ServeProcess server(args);
+  // A dashboard page's WebSocket, receiving and decoding the state stream through the whole run.
+  std::atomic<bool> watching{dashboard};
+  std::atomic<int> frames{0};
+  std::atomic<std::int64_t> watch_start{0}, watch_end{0};
+  std::thread watcher;
+  if (dashboard) {
+    watcher = std::thread([&] {
+      WebSocketClient ws(http_port(server.ready_line()));
+      watch_start = monotonic_ns();
+      while (watching) {
+        if (ws.next_of("frame", 2.0)) ++frames;
+        if (ws.closed()) break;
+      }
+      watch_end = monotonic_ns();
+    });
+  }
   // A control client asking for the full state at 100 Hz all through the run (issue: the control channel
   // must not disturb the serial timing).
   std::atomic<bool> polling{control_poll};
@@ -159,6 +182,8 @@ RunResult run(long baud, int cycles, double period_s, bool hog, bool control_pol
   }
   polling = false;
   if (poller.joinable()) poller.join();
+  watching = false;
+  if (watcher.joinable()) watcher.join();
   const auto stats = [&] {
     server.stop();
     return server.final_stats();
@@ -180,6 +205,11 @@ RunResult run(long baud, int cycles, double period_s, bool hog, bool control_pol
   r.server_late_us = summarize(server_late);
   r.cycle_ms = summarize(cycle_ms);
   r.realtime = stats.value("realtime_priority", false);
+  if (dashboard && stats.contains("dashboard")) {
+    r.frame_cost_us_mean = stats["dashboard"].value("frame_cost_us_mean", 0.0);
+    r.frame_cost_us_max = stats["dashboard"].value("frame_cost_us_max", 0.0);
+  }
+  if (dashboard && watch_end > watch_start) r.stream_hz = frames.load() / (static_cast<double>(watch_end - watch_start) * 1e-9);
   return r;
 }
 
@@ -187,10 +217,15 @@ RunResult run(long baud, int cycles, double period_s, bool hog, bool control_pol
 
 int main(int argc, char** argv) {
   const int cycles = argc > 1 ? std::max(100, std::atoi(argv[1])) : 3000;
-  const bool control_poll = argc > 2 && std::string(argv[2]) == "--control-poll";
+  bool control_poll = false, dashboard = false;
+  for (int i = 2; i < argc; ++i) {
+    control_poll = control_poll || std::string(argv[i]) == "--control-poll";
+    dashboard = dashboard || std::string(argv[i]) == "--dashboard";
+  }
   const double period_s = 0.005;
-  std::printf("bench_timing: %d commands per run at a %.0f ms host period%s; last reply byte, microseconds\n", cycles,
-              period_s * 1e3, control_poll ? ", control client polling state at 100 Hz" : "");
+  std::printf("bench_timing: %d commands per run at a %.0f ms host period%s%s; last reply byte, microseconds\n", cycles,
+              period_s * 1e3, control_poll ? ", control client polling state at 100 Hz" : "",
+              dashboard ? ", dashboard WebSocket streaming at 100 Hz" : "");
   for (const bool hog : {false, true}) {
     const Quantiles floor = pty_floor(cycles, period_s, hog);
     std::printf("OS floor, bare pty, %-8s: one byte written -> readable p50/p99/p99.9/max %6.1f %6.1f %7.1f %8.1f\n",
@@ -201,7 +236,11 @@ int main(int argc, char** argv) {
               "server write - model p50/p99/p99.9/max");
   for (const bool hog : {false, true}) {
     for (const long baud : {250000L, 115200L}) {
-      const RunResult r = run(baud, cycles, period_s, hog, control_poll);
+      const RunResult r = run(baud, cycles, period_s, hog, control_poll, dashboard);
+      if (dashboard) {
+        std::printf("(dashboard stream received at %.1f frames/s; each frame cost the server's I/O thread %.1f us mean, %.1f us max)\n",
+                    r.stream_hz, r.frame_cost_us_mean, r.frame_cost_us_max);
+      }
       std::printf("%-10s %7ld %8.3f ms | %6.1f %6.1f %7.1f %8.1f       | %6.1f %6.1f %7.1f %8.1f   %s\n", hog ? "cpu hog" : "unloaded",
                   baud, r.cycle_ms.mean, r.host_late_us.p50, r.host_late_us.p99, r.host_late_us.p999, r.host_late_us.max,
                   r.server_late_us.p50, r.server_late_us.p99, r.server_late_us.p999, r.server_late_us.max,
