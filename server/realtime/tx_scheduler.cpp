@@ -108,8 +108,14 @@ void TxScheduler::run() {
 }
 
 Quantiles TxScheduler::lateness_us() const {
-  std::lock_guard lock(mutex_);
-  return summarize(lateness_us_);
+  // Copy under the lock, sort outside it: the release thread takes this lock before every byte, and
+  // sorting the 131072-sample window would stall it for milliseconds on each control `state` request.
+  std::vector<double> window;
+  {
+    std::lock_guard lock(mutex_);
+    window = lateness_us_;
+  }
+  return summarize(std::move(window));
 }
 
 }  // namespace hilbench
