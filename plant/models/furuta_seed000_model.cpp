@@ -1,4 +1,5 @@
 #include "furuta_seed000_model.hpp"
+#include "furuta_stick_slip.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -77,6 +78,9 @@ constexpr std::size_t speed_state(Model::Joint joint) {
   return joint == Model::arm_joint ? Model::theta_dot : Model::alpha_dot;
 }
 
+constexpr furuta_stick_slip::SpeedStates kSpeedStates{Model::theta_dot, Model::alpha_dot};
+static_assert(Model::guard_count == furuta_stick_slip::kGuardCount && Model::pendulum_stop == furuta_stick_slip::kGuardsPerJoint);
+
 }  // namespace
 
 FurutaSeed000Model::FurutaSeed000Model() : params_(kParams) {}
@@ -103,6 +107,12 @@ void FurutaSeed000Model::condition_inputs(std::span<double> u) const {
   u[0] = std::isfinite(u[0]) ? std::clamp(u[0], -limit, limit) : 0.0;
 }
 
+auto FurutaSeed000Model::holding_for(const EvalContext& ctx) const {
+  return [this, &ctx](std::size_t joint, std::span<const double> x, std::span<const int> mode) {
+    return holding_torque_of(static_cast<Joint>(joint), ctx, x, mode);
+  };
+}
+
 double FurutaSeed000Model::holding_torque_of(Joint joint, const EvalContext& ctx, std::span<const double> x,
                                              std::span<const int> mode) const {
   std::array<double, state_count> at_rest{x[theta], x[theta_dot], x[alpha], x[alpha_dot]};
@@ -119,47 +129,15 @@ double FurutaSeed000Model::holding_torque_of(Joint joint, const EvalContext& ctx
 }
 
 void FurutaSeed000Model::guards(const EvalContext& ctx, std::span<const double> x, std::span<double> g) const {
-  // Every guard is positive while nothing happens and falls through zero at its event; guards that do
-  // not apply in the current mode are held at a constant 1.
-  for (const Joint joint : {arm_joint, pendulum_joint}) {
-    const std::size_t first = joint == arm_joint ? arm_stop : pendulum_stop;
-    const int mode = ctx.mode[joint];
-    const double speed = x[speed_state(joint)];
-    g[first] = mode == joint_forward ? speed : mode == joint_reverse ? -speed : 1.0;
-    if (mode == joint_stuck) {
-      const double holding = holding_torque_of(joint, ctx, x, ctx.mode);
-      g[first + 1] = friction_[joint].forward_break_margin(holding);
-      g[first + 2] = friction_[joint].reverse_break_margin(holding);
-    } else {
-      g[first + 1] = 1.0;
-      g[first + 2] = 1.0;
-    }
-  }
+  furuta_stick_slip::guards(friction_, kSpeedStates, x, ctx.mode, holding_for(ctx), g);
 }
 
 bool FurutaSeed000Model::on_event(std::size_t guard, EvalContext& ctx, std::span<double> x, std::span<int> mode) const {
-  if (guard >= guard_count) return false;
-  const Joint joint = guard < pendulum_stop ? arm_joint : pendulum_joint;
-  const std::size_t kind = guard - (joint == arm_joint ? arm_stop : pendulum_stop);
-  if (kind == 0) {
-    if (mode[joint] != joint_forward && mode[joint] != joint_reverse) return false;
-    // Speed reached zero: at rest exactly, then stuck or slipping on whichever way holding demands.
-    x[speed_state(joint)] = 0.0;
-    mode[joint] = friction_[joint].mode_at_rest(holding_torque_of(joint, ctx, x, mode));
-    return true;
-  }
-  if (mode[joint] != joint_stuck) return false;
-  mode[joint] = kind == 1 ? joint_forward : joint_reverse;
-  return true;
+  return furuta_stick_slip::on_event(friction_, kSpeedStates, guard, x, mode, holding_for(ctx));
 }
 
 void FurutaSeed000Model::on_state_edited(std::span<double> x, std::span<int> mode) const {
-  // An edited speed decides the slip direction; a joint put at rest is stuck until its break-away guard
-  // (checked before integrating on) says otherwise.
-  for (const Joint joint : {arm_joint, pendulum_joint}) {
-    const double speed = x[speed_state(joint)];
-    mode[joint] = speed > 0.0 ? joint_forward : speed < 0.0 ? joint_reverse : joint_stuck;
-  }
+  furuta_stick_slip::modes_after_edit(kSpeedStates, x, mode);
 }
 
 void FurutaSeed000Model::outputs(const EvalContext& ctx, std::span<const double> x, std::span<double> y) const {

@@ -112,6 +112,8 @@ class FurutaSeed000Model final : public AutoDiffPlant<FurutaSeed000Model> {
     return params_[torque_constant] * motor_current<S>(ctx.u[0], arm_speed) + ctx.d[arm_torque];
   }
   // Friction torque that would hold `joint` at rest now, the other joint in its current mode.
+  // holding_torque_of bound to one evaluation context, as furuta_stick_slip.hpp takes it.
+  [[nodiscard]] auto holding_for(const EvalContext& ctx) const;
   [[nodiscard]] double holding_torque_of(Joint joint, const EvalContext& ctx, std::span<const double> x,
                                          std::span<const int> mode) const;
 

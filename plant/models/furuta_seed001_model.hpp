@@ -104,6 +104,8 @@ class FurutaSeed001Model final : public AutoDiffPlant<FurutaSeed001Model> {
   [[nodiscard]] double external_arm_torque(const EvalContext& ctx) const {
     return params_[torque_constant] * motor_current(ctx.u[0]) + ctx.d[arm_torque];
   }
+  // holding_torque_of bound to one evaluation context, as furuta_stick_slip.hpp takes it.
+  [[nodiscard]] auto holding_for(const EvalContext& ctx) const;
   [[nodiscard]] double holding_torque_of(Joint joint, const EvalContext& ctx, std::span<const double> x,
                                          std::span<const int> mode) const;
 
