@@ -9,12 +9,18 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$here"
 
 build_packages=(cmake make g++ pkg-config libeigen3-dev libboost-dev libsundials-dev nlohmann-json3-dev libgtest-dev)
-test_packages=(python3 python3-serial python3-matplotlib socat octave octave-instrument-control gnuplot-nox)
+test_packages=(python3 python3-serial python3-matplotlib socat octave octave-instrument-control gnuplot-nox libsimavr-dev gcc-avr avr-libc arduino-core-avr chromium)
 demo_packages=(python3 python3-serial python3-matplotlib)
 jobs="$(nproc 2>/dev/null || echo 2)"
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
+}
+
+# The browser tests install playwright-core with npm. Node.js may come from elsewhere (nodesource ships npm
+# inside its nodejs): only when there is no npm at all are Debian's nodejs and npm installed.
+ensure_npm() {
+  command -v npm >/dev/null 2>&1 || ensure_packages nodejs npm
 }
 
 ensure_packages() {
@@ -107,6 +113,7 @@ case "${1:-}" in
     ;;
   test)
     ensure_packages "${build_packages[@]}" "${test_packages[@]}"
+    ensure_npm
     configure_and_build build
     ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
     # The same suite under AddressSanitizer + UndefinedBehaviorSanitizer, in its own build tree.

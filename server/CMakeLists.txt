@@ -92,3 +92,5 @@ add_executable(hilbench main.cpp)
 target_link_libraries(hilbench PRIVATE hilbench_server hilbench_plant hilbench_protocol)
 set_target_properties(hilbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+# `hilbench firmware`: AVR firmware in simavr, only when libsimavr-dev is installed (server/firmware/).
+add_subdirectory(firmware)

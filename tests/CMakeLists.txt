@@ -63,3 +63,5 @@ target_link_libraries(bench_timing PRIVATE hilbench_server hilbench_plant hilben
 add_executable(bench_lockstep bench/bench_lockstep.cpp)
 target_link_libraries(bench_lockstep PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support)
 
+# Unmodified AVR firmware in simavr (only when simavr and the AVR toolchain are installed).
+add_subdirectory(firmware)

@@ -1,0 +1,106 @@
+// hilbench firmware: run an unmodified AVR .elf/.hex in simavr, its UART0 on a pty (or a tty), and for
+// the device role its I2C bus and pins wired to the plant. Built only with libsimavr-dev
+// (server/firmware/CMakeLists.txt).
+#include <iostream>
+
+#include "cli/command.hpp"
+#include "firmware/firmware_runner.hpp"
+#include "plant/config_error.hpp"
+
+namespace hilbench {
+namespace {
+
+FirmwareRunOptions parse_firmware_options(const cli::ParsedOptions& o) {
+  FirmwareRunOptions f;
+  if (o.has("elf") == o.has("hex")) throw cli::UsageError("hilbench firmware: give the image as --elf FILE or --hex FILE (one of them)");
+  f.elf = o.has("elf");
+  f.image = f.elf ? o.get("elf") : o.get("hex");
+  f.mcu = o.get("mcu");
+  const long long freq = o.get_integer("freq");
+  if (freq < 1000 || freq > 100'000'000) throw cli::UsageError("hilbench firmware: --freq: expected 1000..100000000 Hz, got " + o.get("freq"));
+  f.frequency_hz = static_cast<std::uint32_t>(freq);
+  const std::string role = o.get("role");
+  if (role == "device") {
+    f.role = FirmwareRole::device;
+  } else if (role == "controller") {
+    f.role = FirmwareRole::controller;
+  } else {
+    throw cli::UsageError("hilbench firmware: --role: expected device or controller, got '" + role + "'");
+  }
+  f.plant = o.get("plant");
+  if (o.has("link") && o.has("attach")) throw cli::UsageError("hilbench firmware: --link and --attach are alternatives; give one");
+  if (auto v = o.find("attach")) f.attach = *v;
+  f.link = o.has("link") ? o.get("link") : "./" + (f.role == FirmwareRole::device ? f.plant : std::string("controller")) + ".tty";
+  const std::string clock = o.get("clock");
+  if (clock == "real") {
+    f.clock = FirmwareClock::real;
+  } else if (clock == "lockstep") {
+    f.clock = FirmwareClock::lockstep;
+  } else {
+    throw cli::UsageError("hilbench firmware: --clock: expected real or lockstep, got '" + clock + "'");
+  }
+  if (f.role == FirmwareRole::controller && f.clock == FirmwareClock::lockstep) {
+    // The controller's own millis() schedule is the clock of that loop; lockstep would need the device's
+    // reply times in simulated time, which a pty to another process does not carry.
+    throw cli::UsageError("hilbench firmware: --role controller runs with --clock real (lockstep is for --role device)");
+  }
+  f.ts_s = o.get_double("ts");
+  if (!(f.ts_s > 0)) throw cli::UsageError("hilbench firmware: --ts must be > 0 seconds");
+  const long long group = o.get_integer("group");
+  if (group < 1 || group > 4096) throw cli::UsageError("hilbench firmware: --group: expected 1..4096 bytes");
+  f.group_bytes = static_cast<std::size_t>(group);
+  f.bootloader_ms = o.get_double("bootloader-ms");
+  if (f.bootloader_ms < 0 || f.bootloader_ms > 60'000) throw cli::UsageError("hilbench firmware: --bootloader-ms: expected 0..60000");
+  f.uart_timeout_s = o.get_double("uart-timeout");
+  if (!(f.uart_timeout_s > 0)) throw cli::UsageError("hilbench firmware: --uart-timeout must be > 0 simulated seconds");
+  if (o.has("pot")) {
+    const double pot = o.get_double("pot");
+    if (pot < 0 || pot > 100) throw cli::UsageError("hilbench firmware: --pot: expected 0..100 %");
+    f.potentiometer_percent = pot;
+  }
+  if (o.has("stop-after")) {
+    const double s = o.get_double("stop-after");
+    if (!(s > 0)) throw cli::UsageError("hilbench firmware: --stop-after must be > 0 simulated seconds");
+    f.stop_after_s = s;
+  }
+  f.reset_on_open = !o.has("no-reset-on-open");
+  return f;
+}
+
+int run_firmware_command(const cli::ParsedOptions& options) { return run_firmware(parse_firmware_options(options)); }
+
+const bool registered = cli::CommandRegistry::instance().add({
+    .name = "firmware",
+    .summary = "run unmodified AVR firmware (.elf/.hex) in simavr, wired to the plant",
+    .synopsis = "--elf FILE|--hex FILE [--mcu atmega328p] [--freq 16000000] [--role device|controller]\n"
+                "       [--plant NAME] [--link PATH | --attach TTY] [--clock real|lockstep] [--ts S] [--pot PCT]",
+    .description =
+        "Runs the image in simavr with UART0 bridged to a new pty (--link) or an existing tty (--attach).\n"
+        "Role device: the firmware is the board's MCU; an AS5600 answers on the TWI bus at 0x36, D5's\n"
+        "Timer0 PWM drives the plant's motor, A3 reads the potentiometer, and a host opening the pty resets\n"
+        "the AVR as the Uno's DTR line does. Role controller: the firmware plays the host; point --attach at\n"
+        "a running `hilbench serve` link. simavr's cycle counter is the clock: paced to the wall (real) or\n"
+        "as fast as possible (lockstep: host byte group k starts k*ts after the firmware's first UART byte).\n"
+        "Prints 'ready <link> -> <slave> (...)', and 'stopped {json}' at SIGINT/SIGTERM. A firmware that\n"
+        "sends nothing within --uart-timeout simulated seconds of reset is an error (exit 1).",
+    .options = {{"elf", "FILE", "AVR ELF image (as avr-gcc links it)", ""},
+                {"hex", "FILE", "Intel HEX image (as flashed with avrdude)", ""},
+                {"mcu", "NAME", "simavr MCU name", "atmega328p"},
+                {"freq", "HZ", "CPU clock", "16000000"},
+                {"role", "ROLE", "device (the board's MCU) or controller (plays the host)", "device"},
+                {"plant", "NAME", "plant preset or JSON (role device)", "aeroshield"},
+                {"link", "PATH", "symlink to the new pty's slave (default ./<plant>.tty, ./controller.tty)", ""},
+                {"attach", "TTY", "use an existing serial device (e.g. a `hilbench serve` link) instead of a pty", ""},
+                {"clock", "MODE", "real or lockstep", "real"},
+                {"ts", "S", "lockstep: host period", "0.02"},
+                {"group", "BYTES", "lockstep: bytes per host command", "4"},
+                {"bootloader-ms", "MS", "reset -> first instruction (the Uno bootloader's wait)", "400"},
+                {"uart-timeout", "S", "watchdog: simulated seconds from reset to the first UART byte", "10"},
+                {"pot", "PCT", "potentiometer knob 0..100 % (default: the protocol file's)", ""},
+                {"stop-after", "S", "stop after this many simulated seconds", ""},
+                {"no-reset-on-open", "", "a host opening the pty does not reset the AVR", ""}},
+    .run = run_firmware_command,
+});
+
+}  // namespace
+}  // namespace hilbench

@@ -1,0 +1,25 @@
+# `hilbench firmware`: runs unmodified AVR firmware in simavr (Debian libsimavr-dev), wired to a plant.
+# Optional: without simavr the subcommand does not exist and everything else builds as before.
+find_path(SIMAVR_INCLUDE_DIR sim_avr.h PATH_SUFFIXES simavr)
+find_library(SIMAVR_LIBRARY simavr)
+if(NOT SIMAVR_INCLUDE_DIR OR NOT SIMAVR_LIBRARY)
+  message(STATUS "hilbench: 'hilbench firmware' not built (needs libsimavr-dev)")
+  set(HILBENCH_SIMAVR OFF CACHE INTERNAL "")
+  return()
+endif()
+set(HILBENCH_SIMAVR ON CACHE INTERNAL "")
+
+add_library(hilbench_firmware OBJECT
+  avr_image.cpp
+  avr_machine.cpp
+  as5600_twi_slave.cpp
+  uart_bridge.cpp
+  aeroshield_board.cpp
+  firmware_runner.cpp
+  ../commands/firmware_command.cpp
+)
+# SYSTEM: simavr's own headers are not -Wpedantic clean; ours are.
+target_include_directories(hilbench_firmware SYSTEM PRIVATE ${SIMAVR_INCLUDE_DIR})
+# libsimavr.so brings its own libelf dependency.
+target_link_libraries(hilbench_firmware PUBLIC hilbench_server ${SIMAVR_LIBRARY})
+target_link_libraries(hilbench PRIVATE hilbench_firmware)

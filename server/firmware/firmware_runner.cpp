@@ -1,0 +1,389 @@
+#include "firmware_runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+
+#include "aeroshield_board.hpp"
+#include "avr_machine.hpp"
+#include "plant/config_error.hpp"
+#include "plant/plant_definition.hpp"
+#include "protocol/packet_layout.hpp"
+#include "realtime/realtime_thread.hpp"
+#include "transport/serial_transport.hpp"
+#include "uart_bridge.hpp"
+
+namespace hilbench {
+
+namespace {
+
+constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+constexpr std::int64_t kChunkNs = 1'000'000;  // at most 1 ms simulated between looks at the host
+constexpr std::int64_t kXoffRetryNs = 4'000;   // UART FIFO full: look again after this much simulated time
+constexpr std::int64_t kMaxLagNs = 5'000'000;  // real clock: how far the simulation may trail the wall
+
+std::int64_t ns(double seconds) { return static_cast<std::int64_t>(seconds * 1e9); }
+
+// What the transport's (io_context) thread hands to the simulation thread.
+struct HostEvent {
+  enum class Kind { opened, closed, bytes } kind = Kind::bytes;
+  std::int64_t mono_ns = 0;
+  std::vector<std::uint8_t> bytes;
+};
+
+class HostEvents {
+ public:
+  void push(HostEvent e) {
+    {
+      std::lock_guard lock(mutex_);
+      events_.push_back(std::move(e));
+    }
+    cv_.notify_one();
+  }
+  void wake() { cv_.notify_one(); }
+  // Returns at once if events are waiting, else waits until one arrives or `deadline` (monotonic ns).
+  std::deque<HostEvent> take(std::int64_t deadline_mono_ns, const std::atomic<bool>& stop) {
+    std::unique_lock lock(mutex_);
+    if (events_.empty() && deadline_mono_ns > monotonic_ns()) {
+      const auto wait = std::chrono::nanoseconds(std::min<std::int64_t>(deadline_mono_ns - monotonic_ns(), 50'000'000));
+      cv_.wait_for(lock, wait, [&] { return !events_.empty() || stop.load(); });
+    }
+    std::deque<HostEvent> out;
+    out.swap(events_);
+    return out;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<HostEvent> events_;
+};
+
+class Simulation {
+ public:
+  Simulation(const FirmwareRunOptions& options, const AvrImage& image, SerialTransport& transport)
+      : options_(options), transport_(transport), machine_(image, options.mcu, options.frequency_hz), uart_(machine_.avr()) {
+    uart_.set_clock([this] { return machine_.now_ns(); });
+    if (options.role == FirmwareRole::device) {
+      PlantDefinition plant = load_plant(options.plant);
+      const ProtocolSpec protocol = load_protocol(plant.protocol.empty() ? plant.name : plant.protocol);
+      plant_ = std::make_unique<PlantSimulator>(std::move(plant.model), plant.integrator);
+      plant_->reset(0.0);
+      board_ = std::make_unique<AeroShieldBoard>(machine_, *plant_, protocol);
+      if (options.potentiometer_percent) board_->set_potentiometer(*options.potentiometer_percent);
+    }
+    power_on();
+  }
+
+  HostEvents& events() { return events_; }
+
+  void run(const std::atomic<bool>& stop) {
+    epoch_ = monotonic_ns();
+    started_ = epoch_;
+    const std::int64_t stop_at = options_.stop_after_s ? ns(*options_.stop_after_s) : kNever;
+    while (!stop.load()) {
+      std::int64_t now = machine_.now_ns();
+      if (now >= stop_at) break;
+      std::int64_t horizon = options_.clock == FirmwareClock::real ? wall_horizon(now) : lockstep_horizon();
+      if (awaiting_host_) horizon = now;
+      horizon = std::min({horizon, stop_at, now + kChunkNs});
+      const std::int64_t due = uart_.feed(now);
+      // A byte the receiver FIFO cannot take yet (the host wrote more than simavr's 64) is retried every
+      // few microseconds instead of every cycle: the firmware drains one per byte time (40 us at 250000).
+      if (due >= 0) horizon = std::min(horizon, std::max(due, now + (uart_.accepting() ? 1 : kXoffRetryNs)));
+      check_watchdog(now);
+
+      if (horizon > now) {
+        run_to(horizon);
+        flush_tx();
+        handle(events_.take(0, stop));
+        continue;
+      }
+      flush_tx();
+      // Nothing to simulate yet: real clock, the wall has to catch up; lockstep, the host has to write.
+      const std::int64_t wake = options_.clock == FirmwareClock::real ? epoch_ + now : monotonic_ns() + 50'000'000;
+      handle(events_.take(wake, stop));
+    }
+    flush_tx();
+    finish_exchange();
+    wall_end_ = monotonic_ns();
+  }
+
+  [[nodiscard]] nlohmann::json stats() const {
+    const double sim_s = static_cast<double>(machine_.now_ns()) * 1e-9;
+    const double wall_s = static_cast<double>((wall_end_ > 0 ? wall_end_ : monotonic_ns()) - started_) * 1e-9;
+    nlohmann::json j = {{"simulated_s", sim_s},
+                        {"wall_s", wall_s},
+                        {"speed", wall_s > 0 ? sim_s / wall_s : 0.0},
+                        {"cycles", machine_.cycles()},
+                        {"resets", resets_},
+                        {"uart_rx_bytes", uart_.rx_bytes()},
+                        {"uart_tx_bytes", uart_.tx_bytes()},
+                        {"tx_refused_by_host", tx_refused_},
+                        {"max_lag_ms", static_cast<double>(max_lag_ns_) * 1e-6},
+                        {"slipped_ms", static_cast<double>(slipped_ns_) * 1e-6}};
+    if (exchanges_ > 0) {
+      j["exchanges"] = exchanges_;
+      j["exchange_us_mean"] = exchange_us_sum_ / static_cast<double>(exchanges_);
+      j["exchange_us_min"] = exchange_us_min_;
+      j["exchange_us_max"] = exchange_us_max_;
+    }
+    if (board_) {
+      const auto& r = board_->angle_read_timing();
+      j["i2c_reads"] = r.count;
+      j["i2c_read_us_mean"] = r.mean_us();
+      j["i2c_read_us_min"] = r.min_us;
+      j["i2c_read_us_max"] = r.max_us;
+      j["uart_baud"] = 1e10 / static_cast<double>(board_->uart_frame_ns());
+      j["i2c_transactions"] = board_->i2c_transactions();
+      j["pwm"] = board_->pwm();
+      j["pwm_changes"] = board_->pwm_changes();
+      j["theta_rad"] = plant_->state()[0];
+    }
+    return j;
+  }
+
+ private:
+  [[nodiscard]] bool resets_on_open() const {
+    return options_.role == FirmwareRole::device && options_.reset_on_open && transport_.sees_open();
+  }
+
+  // In lockstep a device that resets on open waits for the host before running at all, so a run does
+  // not depend on how long the host took to open the port (the plant starts at rest at the open).
+  void power_on() {
+    reset_line();
+    awaiting_host_ = options_.clock == FirmwareClock::lockstep && resets_on_open();
+  }
+
+  void reset_line() {
+    if (resets_ > 0) machine_.reset();
+    ++resets_;
+    uart_.clear_rx();
+    uart_.after_reset();
+    reset_at_ = machine_.now_ns();
+    machine_.hold(ns(options_.bootloader_ms * 1e-3));
+    origin_ = -1;
+    host_bytes_ = 0;
+    host_bytes_total_ = 0;
+    group_start_ns_ = -1;
+    next_slot_free_ = 0;
+  }
+
+  // Real clock: up to the wall. A simulation that fell behind (a loaded machine) does not race to catch
+  // up, which would compress the firmware's own schedule (a controller's 20 ms loop would run every few
+  // ms of wall time): beyond kMaxLagNs the clock slips, so simulated time runs slow, never fast.
+  std::int64_t wall_horizon(std::int64_t now) {
+    const std::int64_t lag = monotonic_ns() - epoch_ - now;
+    max_lag_ns_ = std::max(max_lag_ns_, lag);
+    if (lag > kMaxLagNs) {
+      epoch_ += lag - kMaxLagNs;
+      slipped_ns_ += lag - kMaxLagNs;
+      if (slipped_ns_ > 200'000'000 && !lag_warned_) {
+        lag_warned_ = true;
+        std::cerr << "hilbench firmware: warning: simavr is slower than real time on this machine; the simulation has "
+                     "slipped "
+                  << slipped_ns_ / 1'000'000 << " ms behind the wall clock so far (its time runs slow)\n";
+      }
+    }
+    return monotonic_ns() - epoch_;
+  }
+
+  // Lockstep: free up to the next host group's start; before the firmware has said anything since
+  // reset, free (the watchdog bounds it).
+  [[nodiscard]] std::int64_t lockstep_horizon() const {
+    if (origin_ < 0) return kNever;
+    return slot_start(host_bytes_);
+  }
+  [[nodiscard]] std::int64_t slot_start(std::uint64_t byte_index) const {
+    const auto group = static_cast<std::int64_t>(byte_index / std::max<std::size_t>(options_.group_bytes, 1));
+    return origin_ + (group + 1) * ns(options_.ts_s);
+  }
+
+  void check_watchdog(std::int64_t now) {
+    if (uart_.transmitted_since_reset()) return;
+    const std::int64_t limit = reset_at_ + ns(options_.uart_timeout_s) + ns(options_.bootloader_ms * 1e-3);
+    if (now > limit) {
+      throw std::runtime_error("watchdog: the firmware sent nothing on UART0 within " + std::to_string(options_.uart_timeout_s) +
+                               " simulated seconds of reset (does it call Serial.begin()? right --mcu/--freq?); see --uart-timeout");
+    }
+  }
+
+  void run_to(std::int64_t horizon) {
+    const std::int64_t now = machine_.now_ns();
+    const auto cycles = static_cast<std::uint64_t>((static_cast<double>(horizon - now) * 1e-9) * machine_.frequency());
+    const std::uint64_t target = machine_.cycles() + std::max<std::uint64_t>(cycles, 1);
+    if (board_) {
+      while (machine_.cycles() < target) {
+        machine_.step();
+        board_->after_step();
+      }
+    } else {
+      while (machine_.cycles() < target) machine_.step();
+    }
+  }
+
+  // Host command start (its first byte entering the wire) to the end of the firmware's last byte
+  // before the next command: the seed's "full cycle". Needs the UART speed, so the device role only.
+  void finish_exchange() {
+    if (group_start_ns_ < 0 || last_tx_ns_ < group_start_ns_ || !board_) return;
+    const double us = static_cast<double>(last_tx_ns_ + board_->uart_frame_ns() - group_start_ns_) * 1e-3;
+    exchange_us_min_ = exchanges_ == 0 ? us : std::min(exchange_us_min_, us);
+    exchange_us_max_ = exchanges_ == 0 ? us : std::max(exchange_us_max_, us);
+    exchange_us_sum_ += us;
+    ++exchanges_;
+    group_start_ns_ = -1;
+  }
+
+  void note_host_byte(std::int64_t t) {
+    if (host_bytes_total_++ % std::max<std::size_t>(options_.group_bytes, 1) != 0) return;
+    finish_exchange();
+    group_start_ns_ = t;
+  }
+
+  void flush_tx() {
+    const auto tx = uart_.take_tx();
+    if (tx.empty()) return;
+    last_tx_ns_ = tx.back().t_ns;
+    if (origin_ < 0) origin_ = tx.front().t_ns;
+    std::vector<std::uint8_t> bytes(tx.size());
+    std::transform(tx.begin(), tx.end(), bytes.begin(), [](const TimedByte& b) { return b.value; });
+    const std::size_t written = transport_.write(bytes);
+    tx_refused_ += bytes.size() - written;
+  }
+
+  void handle(std::deque<HostEvent> events) {
+    for (auto& e : events) {
+      switch (e.kind) {
+        case HostEvent::Kind::opened:
+          // A USB Uno's DTR: the host opening the port pulses the reset line.
+          if (resets_on_open()) {
+            flush_tx();
+            if (awaiting_host_) {
+              awaiting_host_ = false;  // lockstep: power-on is the host's open, at simulated time 0
+            } else {
+              reset_line();
+            }
+          }
+          break;
+        case HostEvent::Kind::closed:
+          break;
+        case HostEvent::Kind::bytes:
+          for (const std::uint8_t b : e.bytes) {
+            const std::int64_t t = arrival(e.mono_ns);
+            note_host_byte(t);
+            uart_.push_rx(b, t);
+          }
+          break;
+      }
+    }
+  }
+
+  // The simulated instant a host byte enters the UART receiver.
+  std::int64_t arrival(std::int64_t mono_ns) {
+    const std::int64_t now = machine_.now_ns();
+    // Real clock: the simulation never runs ahead of the wall, so "now" is at most one chunk behind
+    // when the byte was read; when a loaded machine makes it fall further behind, the byte still goes
+    // in at once (a late simulation must not also delay the host's bytes by its lag).
+    (void)mono_ns;
+    if (options_.clock == FirmwareClock::real) return now;
+    if (origin_ < 0) return now;  // still booting: the bytes meet a UART that is not listening yet
+    // Grouped by count, so the same byte stream always gets the same times however the OS chunks it;
+    // simavr then spaces a group's bytes at the firmware's baud rate.
+    const std::int64_t t = std::max({now, slot_start(host_bytes_), next_slot_free_});
+    ++host_bytes_;
+    next_slot_free_ = t;
+    return t;
+  }
+
+  const FirmwareRunOptions& options_;
+  SerialTransport& transport_;
+  AvrMachine machine_;
+  UartBridge uart_;
+  std::unique_ptr<PlantSimulator> plant_;
+  std::unique_ptr<AeroShieldBoard> board_;
+  HostEvents events_;
+
+  std::int64_t epoch_ = 0;    // real clock: wall time at simulated time 0 (moves when the clock slips)
+  std::int64_t started_ = 0;
+  std::int64_t wall_end_ = 0;
+  std::int64_t reset_at_ = 0;
+  std::int64_t origin_ = -1;        // lockstep: the firmware's first UART byte since reset
+  std::uint64_t host_bytes_ = 0;    // lockstep: host bytes since then
+  std::int64_t next_slot_free_ = 0;
+  std::uint64_t resets_ = 0;
+  std::uint64_t tx_refused_ = 0;
+  std::int64_t max_lag_ns_ = 0;
+  bool lag_warned_ = false;
+  bool awaiting_host_ = false;
+  std::int64_t slipped_ns_ = 0;  // real clock: wall time the simulation could not keep up with
+  std::uint64_t host_bytes_total_ = 0;  // since reset, for the exchange timing
+  std::int64_t group_start_ns_ = -1;
+  std::int64_t last_tx_ns_ = -1;
+  std::uint64_t exchanges_ = 0;
+  double exchange_us_sum_ = 0, exchange_us_min_ = 0, exchange_us_max_ = 0;
+};
+
+std::string describe_clock(const FirmwareRunOptions& o) {
+  if (o.clock == FirmwareClock::real) return "real clock";
+  char b[64];
+  std::snprintf(b, sizeof b, "lockstep ts %g s", o.ts_s);
+  return b;
+}
+
+}  // namespace
+
+int run_firmware(const FirmwareRunOptions& options) {
+  const AvrImage image = load_avr_image(options.image, options.elf);
+  boost::asio::io_context io;
+  std::unique_ptr<SerialTransport> transport =
+      options.attach.empty() ? make_pty_transport(io, options.link, options.baud) : make_tty_transport(io, options.attach, options.baud);
+  Simulation sim(options, image, *transport);
+
+  std::atomic<bool> stop{false};
+  transport->start({[&](std::int64_t t) { sim.events().push({HostEvent::Kind::opened, t, {}}); },
+                    [&](std::int64_t t) { sim.events().push({HostEvent::Kind::closed, t, {}}); },
+                    [&](std::span<const std::uint8_t> bytes, std::int64_t t) {
+                      sim.events().push({HostEvent::Kind::bytes, t, {bytes.begin(), bytes.end()}});
+                    }});
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
+
+  std::cout << "ready " << transport->describe() << " (firmware " << options.image.filename().string() << ", " << options.mcu << " "
+            << options.frequency_hz / 1e6 << " MHz, role " << (options.role == FirmwareRole::device ? "device" : "controller")
+            << (options.role == FirmwareRole::device ? ", plant " + options.plant : std::string()) << ", " << describe_clock(options)
+            << ")" << std::endl;
+
+  std::string failure;
+  std::thread worker([&] {
+    try {
+      sim.run(stop);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    io.stop();
+  });
+  io.run();
+  stop = true;
+  sim.events().wake();
+  worker.join();
+  transport->stop();
+  std::cout << "stopped " << sim.stats().dump() << std::endl;
+  if (!failure.empty()) throw std::runtime_error(failure);
+  return 0;
+}
+
+}  // namespace hilbench

@@ -1,0 +1,63 @@
+#pragma once
+// UART0 of the simulated AVR as a byte stream: what the firmware transmits is collected with its
+// simulated time, and host bytes are fed to the receiver when simavr's input FIFO has room (its XON/XOFF
+// IRQs), each no earlier than its arrival time. simavr itself spaces received bytes at the firmware's
+// baud rate (10 bits per byte), so a byte fed at t is in UDR one byte time later, as on a wire.
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <vector>
+
+struct avr_t;
+struct avr_irq_t;
+
+namespace hilbench {
+
+struct TimedByte {
+  std::uint8_t value = 0;
+  std::int64_t t_ns = 0;  // simulated time
+};
+
+class UartBridge {
+ public:
+  explicit UartBridge(avr_t* avr, char uart = '0');
+
+  // Host → firmware: queued, fed in order once `t_ns` is reached.
+  void push_rx(std::uint8_t byte, std::int64_t t_ns) { rx_.push_back({byte, t_ns}); }
+  // Feeds every queued byte due at `now_ns` that the FIFO accepts. Returns the next due time (or -1).
+  std::int64_t feed(std::int64_t now_ns);
+  void clear_rx() { rx_.clear(); }
+  [[nodiscard]] bool rx_pending() const { return !rx_.empty(); }
+  [[nodiscard]] bool accepting() const { return xon_; }  // simavr's receiver FIFO has room
+
+  // Firmware → host: bytes transmitted since the last call, with the simulated time they were sent.
+  std::vector<TimedByte> take_tx();
+  // Where the time stamps of transmitted bytes come from (the runner's simulated clock).
+  void set_clock(std::function<std::int64_t()> clock) { clock_ = std::move(clock); }
+  // After the reset line: simavr restores the UART's defaults (console echo on, FIFO empty).
+  void after_reset();
+
+  [[nodiscard]] std::uint64_t tx_bytes() const { return tx_total_; }
+  [[nodiscard]] std::uint64_t rx_bytes() const { return rx_total_; }
+  [[nodiscard]] bool transmitted_since_reset() const { return tx_since_reset_; }
+
+ private:
+  static void on_tx(avr_irq_t* irq, std::uint32_t value, void* self);
+  static void on_xon(avr_irq_t* irq, std::uint32_t value, void* self);
+  static void on_xoff(avr_irq_t* irq, std::uint32_t value, void* self);
+
+  void quiet_console();
+
+  avr_t* avr_;
+  char uart_;
+  avr_irq_t* input_ = nullptr;
+  std::function<std::int64_t()> clock_;
+  bool xon_ = true;
+  std::deque<TimedByte> rx_;
+  std::vector<TimedByte> tx_;
+  std::uint64_t tx_total_ = 0;
+  std::uint64_t rx_total_ = 0;
+  bool tx_since_reset_ = false;
+};
+
+}  // namespace hilbench

@@ -1,0 +1,39 @@
+# Unmodified AVR firmware in the loop: our sketches (clients/firmware) in simavr (`hilbench firmware`),
+# driven by the real host clients. Registered only when simavr and the AVR toolchain are both present.
+get_property(_hilbench_fw_included GLOBAL PROPERTY HILBENCH_AVR_FIRMWARE_INCLUDED)
+if(NOT _hilbench_fw_included)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/clients/firmware ${PROJECT_BINARY_DIR}/clients/firmware)
+endif()
+if(NOT HILBENCH_SIMAVR OR NOT HILBENCH_AVR_FIRMWARE)
+  message(STATUS "hilbench: firmware-in-the-loop tests not registered (need libsimavr-dev, gcc-avr, avr-libc, arduino-core-avr)")
+  return()
+endif()
+
+# Script tests with the system interpreter (Debian python3-serial); exit 77 = skipped.
+function(hilbench_firmware_test name script timeout)
+  add_test(NAME Firmware.${name}
+           COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:hilbench> ${HILBENCH_AVR_FIRMWARE_DIR} ${ARGN})
+  set_tests_properties(Firmware.${name} PROPERTIES TIMEOUT ${timeout} SKIP_RETURN_CODE 77 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+endfunction()
+
+hilbench_firmware_test(DeviceSketch.BannerBootEcho test_device_sketch.py 90
+                       DeviceSketch.test_banner_boot_packet_and_bit_exact_echo_in_real_time)
+hilbench_firmware_test(DeviceSketch.PidSettlesLikeServe test_device_sketch.py 200
+                       DeviceSketch.test_pid_example_settles_in_lockstep_like_serve)
+hilbench_firmware_test(Differential.ServeVsSketchInLockstep test_differential.py 200)
+hilbench_firmware_test(ControllerSketch.ClosesLoopWithServe test_controller_sketch.py 120)
+foreach(case missing_file empty_file truncated_elf elf_of_another_machine hex_given_as_elf_and_elf_as_hex
+        corrupt_and_truncated_hex wrong_mcu bad_options firmware_that_never_opens_the_uart_trips_the_watchdog
+        hex_image_boots_like_the_elf)
+  hilbench_firmware_test(BadInput.${case} test_bad_input.py 90 BadInput.test_${case})
+endforeach()
+
+# The Octave client's own test scripts (tests/clients/octave) against the sketch instead of serve.
+find_program(OCTAVE_CLI_FOR_FIRMWARE NAMES octave-cli)
+function(hilbench_firmware_octave_test name script)
+  add_test(NAME Firmware.Octave.${name}
+           COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_octave_firmware_test.py ${OCTAVE_CLI_FOR_FIRMWARE}
+                   $<TARGET_FILE:hilbench> ${HILBENCH_AVR_FIRMWARE_DIR} ${PROJECT_SOURCE_DIR}/tests/clients/octave/${script} ${ARGN})
+  set_tests_properties(Firmware.Octave.${name} PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+endfunction()
+hilbench_firmware_octave_test(ExchangesAndDecodesPackets exchange_test.m)

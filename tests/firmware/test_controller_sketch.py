@@ -1,0 +1,59 @@
+#!/usr/bin/env python3
+"""The controller sketch (clients/firmware/pid_controller) in simavr plays the host: `hilbench firmware
+--role controller --attach LINK` opens a running `hilbench serve`'s pty (which resets the emulated
+AeroShield, like plugging the boards together), waits for its banner and boot packet, and closes a PID loop
+at 20 ms over the serial line. The device's own record shows the pendulum settling at each reference
+(30 deg, then 50 deg from 6 s), and every command echoed bit for bit."""
+import csv
+import os
+import struct
+import time
+import unittest
+
+import firmware_fixture
+from firmware_fixture import Process, image, serve
+
+TOL_DEG = 2.0
+
+
+class ControllerSketch(unittest.TestCase):
+    def test_controller_firmware_closes_the_loop_with_serve(self):
+        with serve("--boot-ms", "800", "--record", "device.csv") as device:
+            controller = Process("firmware", "--elf", image("pid_controller.elf"), "--role", "controller",
+                                 "--attach", device.link, "--bootloader-ms", "0", directory=device.dir, link=False)
+            with controller:
+                # 0.8 s boot + 12 s of steps; the controller paces itself in simulated time.
+                deadline = time.monotonic() + 60
+                while time.monotonic() < deadline:
+                    time.sleep(0.5)
+                    if os.path.exists(os.path.join(device.dir, "device.csv")):
+                        with open(os.path.join(device.dir, "device.csv")) as f:
+                            if sum(1 for _ in f) > 610:
+                                break
+                controller.stop()
+            device.stop()
+            with open(os.path.join(device.dir, "device.csv"), newline="") as f:
+                rows = [r for r in csv.DictReader(f) if r["boot"] == "0" and r["delivered"] == "1"]
+        self.assertGreater(len(rows), 500, "the controller sent a command every 20 ms")
+        self.assertEqual(device.stopped["nonfinite_commands"], 0, "the controller never sent NaN/Inf")
+        self.assertEqual(controller.stopped["resets"], 1, "the controller board boots once; the device resets")
+        t0 = int(rows[0]["time"])
+        t = [(int(r["time"]) - t0) * 1e-6 for r in rows]
+        y = [float(r["output"]) for r in rows]
+        # The echo: the device received floats the controller computed, each within 0..100 %.
+        for r in rows:
+            u = struct.unpack("<f", bytes.fromhex(r["rx_hex"].replace(" ", "")))[0]
+            self.assertTrue(0.0 <= u <= 100.0, r)
+        # Period: the controller's 20 ms millis() schedule, in simulated time paced to the wall (a loaded
+        # machine that cannot keep simavr at real time stretches it; the loop must still close).
+        periods = sorted(b - a for a, b in zip(t, t[1:]))
+        self.assertTrue(0.018 <= periods[len(periods) // 2] <= 0.04, periods[len(periods) // 2])
+        # The controller's own schedule is 50 commands per second of its time: command k is at k/50 s.
+        settled_30 = y[200:295]   # 4.0 .. 5.9 s: settled at 30 deg
+        settled_50 = y[500:600]   # 10 .. 12 s: settled at 50 deg after the step at 6 s
+        self.assertGreaterEqual(len(settled_50), 100, f"trace too short: {len(y)} commands")
+        self.assertLess(max(abs(v - 30.0) for v in settled_30), TOL_DEG, "settled at 30 deg 4 s after the start")
+        self.assertLess(max(abs(v - 50.0) for v in settled_50), TOL_DEG, "settled at 50 deg 4 s after the step")
+
+if __name__ == "__main__":
+    firmware_fixture.main()

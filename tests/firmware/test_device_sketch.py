@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""The AeroShield MCU sketch (clients/firmware/aeroshield_mcu) in simavr, driven by the Python client
+exactly as a lab script drives the board: the banner and boot packet after the reset that opening the port
+causes, a bit-exact echo of every command (NaN payloads included), the time fields of the real firmware
+(micros() in 4 us steps, dt = time difference), and the PID example settling as it does against
+`hilbench serve`."""
+import csv
+import math
+import os
+import struct
+import unittest
+
+import firmware_fixture
+from firmware_fixture import firmware, run_example, serve
+
+from hilbench_client.host import AeroShieldHost
+
+
+def raw_command(host, payload):
+    """Sends 4 raw bytes (not necessarily a float the client would encode) and returns the raw reply."""
+    host.port.write(payload)
+    host.last_sent = payload
+    return host._read_packet(b"", "the reply to raw bytes " + payload.hex())
+
+
+class DeviceSketch(unittest.TestCase):
+    def test_banner_boot_packet_and_bit_exact_echo_in_real_time(self):
+        with firmware() as fw:
+            host = AeroShieldHost(timeout=2.0, banner_timeout=15.0)
+            boot = host.open(fw.link)
+            self.assertEqual(boot.dt, 0)
+            self.assertEqual(host.last_raw[8:12], bytes(4), "the boot packet's control field is 0.0")
+            self.assertEqual(boot.potentiometer, 50.0, "the knob's default, through the 10-bit ADC: 512 * 100 / 1024")
+            self.assertLess(abs(boot.output), 1.0, "the angle is relative to the boot angle (the beeps nudge it)")
+            self.assertEqual(boot.time % 4, 0, "micros() counts in 4 us steps at 16 MHz")
+            # ~1.6 s of setup() (calibration, beeps) before the boot packet, as on the device.
+            self.assertGreater(boot.time, 1_500_000)
+            self.assertLess(boot.time, 1_800_000)
+
+            previous = boot.time
+            payloads = [struct.pack("<f", u) for u in (0.0, 12.5, 100.0, 101.0, -5.0, 1e10, 33.3)]
+            payloads += [bytes.fromhex("0100c07f"), bytes.fromhex("0000807f"), bytes.fromhex("deadbeef")]
+            for payload in payloads:
+                packet = raw_command(host, payload)
+                self.assertEqual(host.last_raw[8:12], payload, f"echo of {payload.hex()}")
+                self.assertEqual(packet.time % 4, 0)
+                self.assertEqual(packet.dt, (packet.time - previous) & 0xFFFFFFFF)
+                self.assertGreater(packet.dt, 0)
+                # The motor write and the stamp right after it: tens of microseconds of firmware.
+                self.assertTrue(16 <= packet.control_time - packet.time <= 400, packet)
+                self.assertEqual(packet.potentiometer, 50.0)
+                previous = packet.time
+            host.close()
+            fw.stop()
+        self.assertEqual(fw.stopped["resets"], 2, "power-on plus the host's open")
+        self.assertEqual(fw.stopped["uart_rx_bytes"], 4 * len(payloads))
+        self.assertGreater(fw.stopped["i2c_reads"], len(payloads))
+
+    def test_pid_example_settles_in_lockstep_like_serve(self):
+        steps, step_s = "30,50", "4"
+        results = {}
+        for name, start in (("serve", lambda: serve("--clock", "lockstep", "--ts", "0.02")),
+                            ("firmware", lambda: firmware("aeroshield_mcu.elf", "--clock", "lockstep", "--ts", "0.02"))):
+            for attempt in range(3):
+                with start() as p:
+                    prefix = os.path.join(p.dir, "pid")
+                    result = run_example("pid.py", p.link, "--steps", steps, "--step-s", step_s, "--no-pacing",
+                                         "--out", prefix, cwd=p.dir, timeout=150)
+                    p.stop()
+                    # serve's lockstep boot takes no wall time: its banner can arrive before pyserial's
+                    # open() has flushed the input (a race of serve + pyserial, not of the firmware, whose
+                    # boot is 2 simulated seconds of instructions). Only that case is retried.
+                    if name == "serve" and result.returncode == 3 and "no banner" in result.stderr + result.stdout \
+                            and attempt < 2:
+                        continue
+                    self.assertEqual(result.returncode, 0, f"{name}: {result.stdout}{result.stderr}")
+                    self.assertIn("PASS", result.stdout, name)
+                    with open(prefix + ".csv", newline="") as f:
+                        results[name] = list(csv.DictReader(f))
+                    break
+        a, b = results["serve"], results["firmware"]
+        self.assertEqual(len(a), len(b))
+        # Same controller, same plant, same sensor model: the closed loops agree closely (the sketch's
+        # own instruction timing differs from serve's model by some microseconds per cycle).
+        worst = max(abs(float(x["angle_deg"]) - float(y["angle_deg"])) for x, y in zip(a, b))
+        self.assertLess(worst, 1.5, f"closed-loop angle traces differ by up to {worst:.3f} deg")
+        for x, y in zip(a[-25:], b[-25:]):
+            self.assertLess(abs(float(x["angle_deg"]) - float(y["angle_deg"])), 0.3)
+        self.assertTrue(all(math.isfinite(float(r["angle_deg"])) for r in b))
+
+
+if __name__ == "__main__":
+    firmware_fixture.main()
