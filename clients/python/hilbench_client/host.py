@@ -102,16 +102,19 @@ class AeroShieldHost:
         banner = self.layout.banner
         deadline = time.monotonic() + self.banner_timeout
         data = bytearray()
-        while True:
-            at = data.find(banner)
-            if at >= 0:
-                return bytes(data[at + len(banner):])
-            left = deadline - time.monotonic()
-            if left <= 0:
-                break
-            self.port.timeout = min(left, 0.1)
-            data += self.port.read(max(1, self.port.in_waiting))
-        self.port.timeout = self.timeout
+        # Short reads while waiting (a silent port is noticed within 0.1 s of the deadline); the packet
+        # timeout is put back on every way out, since _read_packet relies on it.
+        self.port.timeout = 0.1
+        try:
+            while True:
+                at = data.find(banner)
+                if at >= 0:
+                    return bytes(data[at + len(banner):])
+                if deadline - time.monotonic() <= 0:
+                    break
+                data += self.port.read(max(1, self.port.in_waiting))
+        finally:
+            self.port.timeout = self.timeout
         where = f"no banner within {self.banner_timeout:g} s on {self.url}"
         if not data:
             raise NoBannerError(f"{where}: nothing received (is the device powered and the baud right? "
