@@ -1,6 +1,6 @@
 #include "web_client.hpp"
 
-#include <regex>
+#include <cctype>
 #include <stdexcept>
 
 #include <boost/asio/connect.hpp>
@@ -13,9 +13,15 @@ namespace http = boost::beast::http;
 using boost::asio::ip::tcp;
 
 int http_port(const std::string& ready_line) {
-  std::smatch m;
-  if (!std::regex_search(ready_line, m, std::regex(R"( http [^ :]+:(\d+))"))) throw std::runtime_error("no http endpoint in: " + ready_line);
-  return std::stoi(m[1]);
+  // " http HOST:PORT" (no std::regex: GCC 12 under ASan warns maybe-uninitialized inside libstdc++'s).
+  const auto at = ready_line.find(" http ");
+  const auto colon = at == std::string::npos ? at : ready_line.find(':', at + 6);
+  const auto space = colon == std::string::npos ? colon : ready_line.find(' ', at + 6);
+  if (colon == std::string::npos || (space != std::string::npos && space < colon) ||
+      colon + 1 >= ready_line.size() || !std::isdigit(static_cast<unsigned char>(ready_line[colon + 1]))) {
+    throw std::runtime_error("no http endpoint in: " + ready_line);
+  }
+  return std::stoi(ready_line.substr(colon + 1));
 }
 
 HttpReply http_request(int port, const std::string& method, const std::string& target) {
