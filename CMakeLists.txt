@@ -21,6 +21,12 @@ if(HILBENCH_WERROR)
 endif()
 if(HILBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12's -Wmaybe-uninitialized is unreliable under ASan's instrumentation (GCC documents sanitizer
+  # false positives): it fires inside libstdc++'s <regex> and Boost.Beast's HTTP parser, never in our code.
+  # The normal build keeps it as an error; the sanitizer build checks memory at run time instead.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 
