@@ -30,6 +30,7 @@ ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& opti
     : io_(io),
       options_(options),
       event_timer_(io),
+      open_settle_timer_(io),
       dispatcher_(options.control_token, [this](const nlohmann::json& request) { return control(request); }),
       fault_rng_(options.seed ^ 0x9e3779b97f4a7c15ull),
       epoch_ns_(monotonic_ns()) {
@@ -385,6 +386,32 @@ void ServeSession::count_garbled(std::size_t bytes) {
 
 void ServeSession::on_opened(std::int64_t mono) {
   std::lock_guard lock(mutex_);
+  if (options_.clock == ClockMode::lockstep && transport_->open_seen_before_host_is_ready()) {
+    // In lockstep the boot takes no wall time, so the banner would be written the instant the open is
+    // seen, while pyserial is still inside open() and about to flush its input: the banner would be lost,
+    // which a real 2 s boot never risks. So the open is handled once the host has had the port open for
+    // a moment, or at once when its first bytes or its close arrive. Wall time only: the simulated time
+    // and the bytes are the same either way.
+    pending_open_mono_ = mono;
+    open_settle_timer_.expires_after(std::chrono::milliseconds(100));
+    open_settle_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec) return;
+      std::lock_guard settle_lock(mutex_);
+      apply_pending_open();
+    });
+    return;
+  }
+  handle_open(mono);
+}
+
+void ServeSession::apply_pending_open() {
+  if (!pending_open_mono_) return;
+  const std::int64_t mono = *pending_open_mono_;
+  pending_open_mono_.reset();
+  handle_open(mono);
+}
+
+void ServeSession::handle_open(std::int64_t mono) {
   const std::int64_t t = options_.clock == ClockMode::lockstep ? engine_->lockstep_time() : mono - epoch_ns_;
   // A host open resets the MCU (DTR) unless told not to or the board has native USB: only then are the
   // bytes still queued for the wire lost.
@@ -396,6 +423,7 @@ void ServeSession::on_opened(std::int64_t mono) {
 
 void ServeSession::on_closed(std::int64_t mono) {
   std::lock_guard lock(mutex_);
+  apply_pending_open();  // an open that closed before it settled still reset the MCU
   const std::int64_t t = options_.clock == ClockMode::lockstep ? engine_->lockstep_time() : mono - epoch_ns_;
   engine_->host_closed(t);
   pump();
@@ -498,6 +526,7 @@ void ServeSession::inject_garbage(std::size_t count) {
 
 void ServeSession::on_received(std::span<const std::uint8_t> raw, std::int64_t mono) {
   std::lock_guard lock(mutex_);
+  apply_pending_open();  // the host's bytes come after its open
   follow_host_baud();
   const std::vector<std::uint8_t> bytes = wire_in(raw);
   if (options_.clock == ClockMode::lockstep) {

@@ -80,6 +80,11 @@ class ServeSession {
   std::unique_ptr<TxScheduler> scheduler_;
   std::unique_ptr<PacketRecorder> recorder_;
   boost::asio::steady_timer event_timer_;
+  // Lockstep on a pty: the host's open is handled once it has settled (see on_opened).
+  boost::asio::steady_timer open_settle_timer_;
+  std::optional<std::int64_t> pending_open_mono_;
+  void handle_open(std::int64_t mono);   // caller holds mutex_
+  void apply_pending_open();              // caller holds mutex_
   ControlDispatcher dispatcher_;  // every control request, from the channel or the dashboard
   std::unique_ptr<ControlServer> control_;
   std::unique_ptr<DashboardServer> http_;

@@ -80,6 +80,7 @@ class PtyTransport final : public SerialTransport {
   }
   [[nodiscard]] std::string describe() const override { return link_ + " -> " + slave_; }
   [[nodiscard]] bool sees_open() const override { return true; }
+  [[nodiscard]] bool open_seen_before_host_is_ready() const override { return true; }
   [[nodiscard]] std::int64_t delivery_latency_ns() const override { return delivery_latency_ns_; }
 
   void stop() override {

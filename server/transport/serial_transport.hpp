@@ -36,6 +36,10 @@ class SerialTransport {
   [[nodiscard]] virtual std::int64_t delivery_latency_ns() const { return 0; }
   // Whether opening the port is observable (and so can reset the MCU, like DTR).
   [[nodiscard]] virtual bool sees_open() const = 0;
+  // Whether the open is seen before the host has finished opening: on a pty the open event arrives
+  // when the host's open(2) returns, and pyserial then still configures the port and flushes its input
+  // (tcflush) at the end of its open(). Bytes written in that window are lost to the host.
+  [[nodiscard]] virtual bool open_seen_before_host_is_ready() const { return false; }
   virtual void stop() = 0;
 };
 

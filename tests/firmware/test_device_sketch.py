@@ -61,23 +61,16 @@ class DeviceSketch(unittest.TestCase):
         results = {}
         for name, start in (("serve", lambda: serve("--clock", "lockstep", "--ts", "0.02")),
                             ("firmware", lambda: firmware("aeroshield_mcu.elf", "--clock", "lockstep", "--ts", "0.02"))):
-            for attempt in range(3):
-                with start() as p:
-                    prefix = os.path.join(p.dir, "pid")
-                    result = run_example("pid.py", p.link, "--steps", steps, "--step-s", step_s, "--no-pacing",
-                                         "--out", prefix, cwd=p.dir, timeout=150)
-                    p.stop()
-                    # serve's lockstep boot takes no wall time: its banner can arrive before pyserial's
-                    # open() has flushed the input (a race of serve + pyserial, not of the firmware, whose
-                    # boot is 2 simulated seconds of instructions). Only that case is retried.
-                    if name == "serve" and result.returncode == 3 and "no banner" in result.stderr + result.stdout \
-                            and attempt < 2:
-                        continue
-                    self.assertEqual(result.returncode, 0, f"{name}: {result.stdout}{result.stderr}")
-                    self.assertIn("PASS", result.stdout, name)
-                    with open(prefix + ".csv", newline="") as f:
-                        results[name] = list(csv.DictReader(f))
-                    break
+            # serve defers a lockstep open until pyserial has finished open(): no banner race to retry.
+            with start() as p:
+                prefix = os.path.join(p.dir, "pid")
+                result = run_example("pid.py", p.link, "--steps", steps, "--step-s", step_s, "--no-pacing",
+                                     "--out", prefix, cwd=p.dir, timeout=150)
+                p.stop()
+                self.assertEqual(result.returncode, 0, f"{name}: {result.stdout}{result.stderr}")
+                self.assertIn("PASS", result.stdout, name)
+                with open(prefix + ".csv", newline="") as f:
+                    results[name] = list(csv.DictReader(f))
         a, b = results["serve"], results["firmware"]
         self.assertEqual(len(a), len(b))
         # Same controller, same plant, same sensor model: the closed loops agree closely (the sketch's
