@@ -72,6 +72,7 @@ add_library(hilbench_server OBJECT
   scenario/controllers/lqr_gain.cpp
   scenario/controllers/lqr_host.cpp
   scenario/controllers/swingup_host.cpp
+  scenario/controllers/balboa_rocky_host.cpp
   scenario/scenario_runner.cpp
   scenario/inprocess_run.cpp
   scenario/external_host_run.cpp

@@ -1,6 +1,7 @@
 # The C++ host client library, reference controllers and example programs.
 #
-# hilbench_controllers: PID, discrete LQR (ZOH + DARE, optional integrator), energy swing-up; Eigen only,
+# hilbench_controllers: PID, discrete LQR (ZOH + DARE, optional integrator), energy swing-up, the Balboa
+#   report's balancing sketch (balboa_rocky_*); Eigen only,
 #   no I/O and no transport, so the scenario runner can drive them in-process.
 # hilbench_client: AeroShieldHost over a serial tty (termios, any baud) or TCP, plus the reference-step
 #   experiment the examples and tests share. The non-standard-speed termios2 code is the server's own (hilbench_termios).
@@ -12,6 +13,7 @@ add_library(hilbench_controllers STATIC
   controllers/dare.cpp
   controllers/lqr.cpp
   controllers/swing_up.cpp
+  controllers/balboa_rocky_host.cpp
 )
 target_include_directories(hilbench_controllers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hilbench_controllers PUBLIC Eigen3::Eigen)

@@ -15,7 +15,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "balboa_rocky_controller.hpp"
+#include "controllers/balboa_rocky_controller.hpp"
 #include "balboa_sensors.hpp"
 #include "mcu/firmware_config.hpp"
 #include "plant/config_error.hpp"
@@ -26,6 +26,9 @@
 namespace hilbench {
 
 namespace {
+
+using controllers::RockyController;
+using controllers::RockySensors;
 
 BenchNs ms(double value) { return from_us(value * 1000.0); }
 

@@ -192,7 +192,7 @@ void ScenarioRunner::run_external(RunResult& result) {
       seen_commands = engine.counters().commands;
       apply_initial_state();
       telemetry.assign(engine.last_telemetry());
-      record_row(0.0, &telemetry, std::numeric_limits<double>::quiet_NaN());
+      record_row(0.0, &telemetry, nullptr);
       t = 0.0;
       fire_events(0.0, result);
       continue;
@@ -203,14 +203,11 @@ void ScenarioRunner::run_external(RunResult& result) {
       seen_commands = commands;
       t = k * scenario_.period_s;
       const auto last = engine.last_command();
-      double u = std::numeric_limits<double>::quiet_NaN();
-      if (last.size() == command.size()) {
-        command.set_raw(0, last);
-        u = command.get_number(0);
-      }
+      const bool sent = last.size() == command.size();
+      if (sent) command.assign(last);
       const bool have = engine.last_telemetry().size() == telemetry.size();
       if (have) telemetry.assign(engine.last_telemetry());
-      record_row(t, have ? &telemetry : nullptr, u);
+      record_row(t, have ? &telemetry : nullptr, sent ? &command : nullptr);
       fire_events(t, result);
       continue;
     }

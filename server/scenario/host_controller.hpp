@@ -22,8 +22,9 @@ namespace hilbench::scenario {
 class HostController {
  public:
   virtual ~HostController() = default;
-  // The command for the host sample at scenario time t (the latest packet is already in the measurements).
-  virtual double command(double t) = 0;
+  // The command for the host sample at scenario time t (the latest packet is already in the measurements):
+  // one value per command field, in the protocol's field order (u.size() is the field count).
+  virtual void command(double t, std::span<double> u) = 0;
   // Internals worth recording (a reference, a mode): trace columns and their values after command().
   [[nodiscard]] virtual std::vector<Column> columns() const { return {}; }
   virtual void values(std::span<double> out) const { (void)out; }
@@ -34,6 +35,7 @@ struct ControllerContext {
   const nlohmann::json& section;  // the scenario's controller object
   std::string where;              // "FILE: controller"
   const Measurements& measurements;
+  const PacketLayout& command_layout;  // the fields command() fills (names, units)
   // Loads a plant file for a design ("design": {"plant": ...}; default the scenario's plant, nominal).
   std::function<PlantDefinition(const std::string&)> load_plant;
 };
@@ -42,6 +44,7 @@ struct RegisteredController {
   std::string type, summary;
   std::set<std::string> keys;  // allowed section keys besides type, period_s, measure
   std::function<std::unique_ptr<HostController>(const ControllerContext&)> create;
+  std::size_t command_fields = 1;  // how many command fields it drives; 0: as many as the protocol has
 };
 
 class ControllerRegistry {
@@ -49,7 +52,7 @@ class ControllerRegistry {
   static ControllerRegistry& instance();
   bool add(RegisteredController c);
   [[nodiscard]] const RegisteredController* find(const std::string& type) const;
-  [[nodiscard]] std::string known() const;  // "lqr, open_loop, pid, swingup_lqr" (plus "command")
+  [[nodiscard]] std::string known() const;  // "command, balboa_rocky, lqr, open_loop, pid, swingup_lqr"
 
  private:
   std::vector<RegisteredController> controllers_;

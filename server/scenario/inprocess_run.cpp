@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "scenario_runner.hpp"
 #include "transport/memory_transport.hpp"
@@ -18,6 +19,19 @@ bool take_last_packet(const std::vector<std::uint8_t>& bytes, PacketBuffer& pack
   if (bytes.size() < packet.size()) return false;
   packet.assign(std::span<const std::uint8_t>(bytes).last(packet.size()));
   return true;
+}
+
+// An integer field cannot carry NaN or a value beyond 64 bits (the codec refuses the C cast it would be):
+// that is the controller's fault, named, not a crash.
+void encode_command(std::span<const double> u, PacketBuffer& command, double t) {
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    try {
+      command.set_number(i, u[i]);
+    } catch (const std::out_of_range&) {
+      throw std::runtime_error("the controller's command field '" + command.layout().field(i).name + "' at t = " + std::to_string(t) +
+                               " s is " + std::to_string(u[i]) + ", which the field cannot carry");
+    }
+  }
 }
 }  // namespace
 
@@ -42,15 +56,16 @@ void ScenarioRunner::run_in_process(RunResult& result) {
   apply_initial_state();
   measurements_->update(telemetry);
   const auto loop_start = std::chrono::steady_clock::now();
-  record_row(0.0, &telemetry, std::numeric_limits<double>::quiet_NaN());
+  record_row(0.0, &telemetry, nullptr);
   fire_events(0.0, result);
   (void)line->host_take();  // whatever an event at 0 made the device send (a reset's banner)
 
   const auto samples = static_cast<std::size_t>(std::llround(scenario_.duration_s / scenario_.period_s));
+  std::vector<double> u(command.layout().fields().size());
   for (std::size_t k = 1; k <= samples; ++k) {
     const double t = static_cast<double>(k) * scenario_.period_s;
-    const double u = controller_->command(t);
-    command.set_number(0, u);
+    controller_->command(t, u);
+    encode_command(u, command, t);
     line->host_write(command.bytes(), 0);
     const std::vector<std::uint8_t> reply = line->host_take();
     const bool good = reply.size() == telemetry.size();
@@ -60,7 +75,7 @@ void ScenarioRunner::run_in_process(RunResult& result) {
     } else {
       ++host_bad_replies_;
     }
-    record_row(t, good ? &telemetry : nullptr, static_cast<double>(static_cast<float>(u)));
+    record_row(t, good ? &telemetry : nullptr, &command);
     if (next_event_ < scenario_.events.size()) {
       fire_events(t, result);
       // A reset reboots the device: its banner and boot packet arrive now; the latest packet counts.

@@ -55,7 +55,9 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
   } catch (const ConfigError& e) {
     throw ConfigError(relabel(file + ": plant (protocol)", e));
   }
-  if (protocol_.command.fields().size() != 1) throw ConfigError(file + ": plant: protocol '" + protocol_.name + "' takes more than one command field; scenarios send one");
+  if (protocol_.command.fields().empty()) {
+    throw ConfigError(file + ": plant: protocol '" + protocol_.name + "' takes no commands; a scenario's host drives the device through them");
+  }
 
   // The controller section's own keys.
   const std::string cw = file + ": controller";
@@ -74,12 +76,21 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
     if (type == nullptr) {
       throw ConfigError(cw + ".type: unknown controller '" + scenario_.controller_type + "' (known: " + ControllerRegistry::instance().known() + ")");
     }
+    const std::size_t fields = protocol_.command.fields().size();
+    if (type->command_fields != 0 && type->command_fields != fields) {
+      std::string names;
+      for (const auto& f : protocol_.command.fields()) names += (names.empty() ? "" : ", ") + f.name;
+      throw ConfigError(cw + ".type: '" + scenario_.controller_type + "' drives " + std::to_string(type->command_fields) +
+                        " command field" + (type->command_fields == 1 ? "" : "s") + "; protocol '" + protocol_.name + "' takes " +
+                        std::to_string(fields) + " (" + names + ")");
+    }
     std::set<std::string> keys = type->keys;
     keys.insert({"type", "period_s", "measure"});
     reject_unknown_keys(scenario_.controller, keys, cw);
     measurements_ = std::make_unique<Measurements>(measure_spec(scenario_.controller, protocol_.name, cw), protocol_.telemetry,
                                                    scenario_.period_s, cw + ".measure");
-    const ControllerContext ctx{scenario_, scenario_.controller, cw, *measurements_, [](const std::string& name) { return load_plant(name); }};
+    const ControllerContext ctx{scenario_, scenario_.controller, cw, *measurements_, protocol_.command,
+                                [](const std::string& name) { return load_plant(name); }};
     try {
       controller_ = type->create(ctx);
     } catch (const ConfigError&) {
@@ -154,8 +165,14 @@ void ScenarioRunner::build_catalog(const nlohmann::json& stats) {
     output_columns_.push_back(&s - model.output_specs().data());
     catalog_.add_column(s.name, trace_.add_column(s.name, s.unit), s.unit);
   }
-  col_command_ = trace_.add_column("command", protocol_.command.field(0).unit);
-  catalog_.add_column("command", col_command_, protocol_.command.field(0).unit);
+  // One command field: "command" (also "command.NAME"); several: "command.NAME" each.
+  col_command_ = trace_.columns().size();
+  for (const auto& f : protocol_.command.fields()) {
+    const std::string name = protocol_.command.fields().size() == 1 ? std::string("command") : "command." + f.name;
+    const std::size_t c = trace_.add_column(name, f.unit);
+    catalog_.add_column(name, c, f.unit);
+    if (protocol_.command.fields().size() == 1) catalog_.add_alias("command." + f.name, catalog_.resolve("command", ""));
+  }
   col_telemetry_ = trace_.columns().size();
   for (const auto& f : protocol_.telemetry.fields()) {
     const std::size_t c = trace_.add_column("telemetry." + f.name, f.unit);
@@ -261,7 +278,7 @@ void ScenarioRunner::take_checkpoints(double t, bool final) {
   trace_.snapshot(t, counters());
 }
 
-void ScenarioRunner::record_row(double t, const PacketBuffer* telemetry, double command) {
+void ScenarioRunner::record_row(double t, const PacketBuffer* telemetry, const PacketBuffer* command) {
   PlantSimulator& plant = session_->plant();
   trace_.begin_row(t);
   trace_.set(col_plant_t_, plant.time() - plant_t0_);
@@ -275,11 +292,11 @@ void ScenarioRunner::record_row(double t, const PacketBuffer* telemetry, double 
     const std::vector<double> y = plant.outputs();
     for (std::size_t i = 0; i < output_columns_.size(); ++i) trace_.set(col_output_ + i, y[output_columns_[i]]);
   }
-  trace_.set(col_command_, command);
+  for (std::size_t i = 0; i < protocol_.command.fields().size(); ++i) trace_.set(col_command_ + i, command ? command->get_number(i) : kNaN);
   if (telemetry != nullptr) {
     for (std::size_t i = 0; i < telemetry->layout().fields().size(); ++i) trace_.set(col_telemetry_ + i, telemetry->get_number(i));
   }
-  if (controller_ && std::isfinite(command)) controller_->values(extra_values_);
+  if (controller_ && command != nullptr) controller_->values(extra_values_);
   for (std::size_t i = 0; i < extra_values_.size(); ++i) trace_.set(col_extra_ + i, extra_values_[i]);
   take_checkpoints(t, false);
 }

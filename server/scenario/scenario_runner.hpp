@@ -64,7 +64,8 @@ class ScenarioRunner {
   void build_catalog(const nlohmann::json& stats);
   void check_signals();
   [[nodiscard]] ServeOptions serve_options() const;
-  void record_row(double t, const PacketBuffer* telemetry, double command);
+  // telemetry: the latest good packet (nullptr: none this sample); command: what the host sent (nullptr: nothing yet).
+  void record_row(double t, const PacketBuffer* telemetry, const PacketBuffer* command);
   void fire_events(double t, RunResult& result);
   void take_checkpoints(double t, bool final);
   [[nodiscard]] std::map<std::string, double> counters();

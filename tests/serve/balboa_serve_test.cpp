@@ -1,7 +1,7 @@
 // `hilbench serve --plant balboa-seed002` over a real pty, and the binary protocol in-process: the
 // command's two int16 wheel speeds, the echo, counters zeroed at boot, the LSM6 registers. The pty test
-// is a C++ host closing the report's balancing loop (the sketch's controller, balboa_rocky_controller.hpp,
-// fed by the host's own gyro integration) over the binary protocol in real time.
+// is a C++ host closing the report's balancing loop (clients/cpp/controllers/balboa_rocky_host.hpp: the
+// sketch's controller fed by the host's own gyro integration) over the binary protocol in real time.
 #include <gtest/gtest.h>
 
 #include <boost/asio/io_context.hpp>
@@ -10,7 +10,9 @@
 #include <cstring>
 #include <thread>
 
-#include "devices/balboa_rocky_controller.hpp"
+#include "plant/plant_definition.hpp"
+#include "protocol/packet_layout.hpp"
+#include "serve/balboa_rocky_host.hpp"
 #include "serve/serve_session.hpp"
 #include "support/control_client.hpp"
 #include "support/serial_host.hpp"
@@ -89,53 +91,6 @@ TEST(BalboaBinary, CommandEchoCountersAndImuInLockstep) {
   session.stop();
 }
 
-// The host's side of the report's loop: the sensor integration of Balance.cpp (gyro y zero from 100
-// still samples, angle seeded from the accelerometer, integrated over the measured step) feeding the
-// sketch's controller, one command per 10 ms.
-class RockyHost {
- public:
-  std::pair<std::int16_t, std::int16_t> step(const BalboaPacket& p) {
-    if (calibrating_ < 100) {
-      gyro_total_ += p.g[1];
-      accel_x_ += p.a[0];
-      accel_z_ += p.a[2];
-      if (++calibrating_ == 100) {
-        gyro_zero_ = static_cast<std::int32_t>(gyro_total_ / 100);
-        angle_mdeg_ = static_cast<std::int32_t>(std::atan2(accel_z_, accel_x_) * 57296.0);
-      }
-      last_ = {p.left, p.right};
-      return {0, 0};
-    }
-    angle_mdeg_ += static_cast<std::int32_t>(static_cast<std::int64_t>((p.g[1] - gyro_zero_) * 1000 / 29) * p.dt / 1000000);
-    const std::int32_t counts[2]{p.left, p.right};
-    std::int16_t speed[2]{};
-    for (int i = 0; i < 2; ++i) {
-      speed[i] = static_cast<std::int16_t>(counts[i] - last_[i]);
-      last_[i] = counts[i];
-      distance_[i] += speed[i];
-    }
-    const RockyController::Step s = controller.update({angle_mdeg_, distance_[0], distance_[1], speed[0], speed[1]});
-    if (s.armed_now) distance_ = {0, 0};
-    if (s.drive) command_ = {s.left, s.right};
-    if (controller.check_shutoff()) {
-      command_ = {0, 0};
-      ++trips;
-    }
-    if (s.armed_now) ++arms;
-    return command_;
-  }
-  RockyController controller;
-  int arms = 0, trips = 0;
-
- private:
-  int calibrating_ = 0;
-  std::int64_t gyro_total_ = 0;
-  double accel_x_ = 0, accel_z_ = 0;
-  std::int32_t gyro_zero_ = 0, angle_mdeg_ = 0;
-  std::array<std::int32_t, 2> last_{}, distance_{};
-  std::pair<std::int16_t, std::int16_t> command_{0, 0};
-};
-
 TEST(BalboaBinary, CppHostClosesTheReportsLoopOverAPtyInRealTime) {
   TempDir dir;
   ServeProcess server({"--plant", "balboa-seed002", "--link", (dir / "rocky.tty").string(), "--boot-ms", "100",
@@ -143,8 +98,11 @@ TEST(BalboaBinary, CppHostClosesTheReportsLoopOverAPtyInRealTime) {
   ControlClient control(control_port(server.ready_line()));
   SerialHost host(server.link(), 250000);
   EXPECT_EQ(host.read_line(5.0), "--- MCU starting ---\r\n");
-  BalboaPacket p = BalboaPacket::decode(host.read(36, 5.0));
-  RockyHost rocky;
+  std::vector<std::uint8_t> packet = host.read(36, 5.0);
+  ASSERT_EQ(packet.size(), 36u) << "boot packet";
+  const ProtocolSpec protocol = load_protocol(load_plant("balboa-seed002").protocol);
+  BalboaPacketHost balboa(protocol.telemetry, protocol.command);  // the sketch's tuned gains
+  const controllers::BalboaRockyHost& rocky = balboa.rocky;
   using clock = std::chrono::steady_clock;
   auto next = clock::now();
   double max_tilt_caught = 0;
@@ -153,15 +111,14 @@ TEST(BalboaBinary, CppHostClosesTheReportsLoopOverAPtyInRealTime) {
   for (; cycles < 1100; ++cycles) {  // 11 s: calibration and arming, then the loop (tripped or not)
     next += std::chrono::milliseconds(10);
     std::this_thread::sleep_until(next);
-    const auto [l, r] = rocky.step(p);
-    host.write(wheel_command(l, r));
-    const auto bytes = host.read(36, 2.0);
-    ASSERT_EQ(bytes.size(), 36u) << "cycle " << cycles;
-    p = BalboaPacket::decode(bytes);
+    const auto command = balboa.step(packet);
+    host.write(std::vector<std::uint8_t>(command.begin(), command.end()));
+    packet = host.read(36, 2.0);
+    ASSERT_EQ(packet.size(), 36u) << "cycle " << cycles;
     if (clock::now() > next + std::chrono::milliseconds(8)) ++late;
-    if (armed_cycle < 0 && rocky.arms > 0) armed_cycle = cycles;
-    if (trip_cycle < 0 && rocky.trips > 0) trip_cycle = cycles;
-    if (!tapped && rocky.arms > 0) {
+    if (armed_cycle < 0 && rocky.arms() > 0) armed_cycle = cycles;
+    if (trip_cycle < 0 && rocky.trips() > 0) trip_cycle = cycles;
+    if (!tapped && rocky.arms() > 0) {
       // A small push once the loop runs: the tilt starts moving at 0.1 rad/s.
       EXPECT_EQ(control.request(R"({"cmd":"tap","dtheta":0.1})")["ok"], true);
       tapped = true;
@@ -172,12 +129,12 @@ TEST(BalboaBinary, CppHostClosesTheReportsLoopOverAPtyInRealTime) {
     }
   }
   const double up_s = trip_cycle < 0 ? 10.0 : (trip_cycle - armed_cycle) * 0.01;
-  std::cout << "[balboa] pty host: " << cycles << " cycles, armed at cycle " << armed_cycle << ", trips " << rocky.trips
+  std::cout << "[balboa] pty host: " << cycles << " cycles, armed at cycle " << armed_cycle << ", trips " << rocky.trips()
             << " (up " << up_s << " s), max |tilt| in the first second " << max_tilt_caught << " rad, late cycles "
             << late << "\n";
   // The loop was closed for the whole run, in real time, one packet per command.
   EXPECT_EQ(cycles, 1100);
-  EXPECT_EQ(rocky.arms, 1);
+  EXPECT_EQ(rocky.arms(), 1);
   EXPECT_TRUE(tapped);
   EXPECT_GE(armed_cycle, 130);  // 100 calibration cycles, then > 30 updates inside +-0.1 rad
   EXPECT_LE(armed_cycle, 140);

@@ -238,28 +238,13 @@ INSTANTIATE_TEST_SUITE_P(Presets, FurutaPtyBalance,
 // ---------------------------------------------------------------------------------------------------
 // Balboa (seed 002).
 //
-// Gains: the report's 5-pole placement, Kp 2001.8, Ki 9284.1, Ci −4.3075, Jp 4.268, Ji −87.8864 (seed_002.md
-// §3.3: poles −α/3 ×3 and −0.1 ×2 for the left motor's α = 22.3146; the sketch's "base" constants before
-// its tuning factors), in the sign of the report's own design, Mfb = M/(1 + M·J): u = K(s)·θ − J(s)·v,
-// i.e. the sketch's sum v_d = Kp θ + Ki ∫θ + Jp v + Ji x + Ci ∫x with Jp, Ji, Ci negated. In the linear
-// model, sampled at 10 ms with this host's one-sample delay and the sketch's del_theta filter, that loop
-// is stable (slowest mode −0.045 /s, plus the marginal mode of where the robot comes to rest); the same
-// numbers added as the sketch writes them leave a mode at +0.31 /s, and the sketch's tuned gains one
-// at +0.62 /s (+0.32 without del_theta): see balboa_serve_test.cpp, where they fall.
-RockyGains report_five_pole_gains() {
-  RockyGains g;
-  g.kp = 2001.8f;
-  g.ki = 9284.1f;
-  g.jp = -4.268f;
-  g.ji = 87.8864f;
-  g.ci = 4.3075f;
-  return g;
-}
-
+// Gains: the report's 5-pole placement in the sign of its own design (RockyGains::five_pole_design(),
+// where the reasons are); the sketch's tuned gains fall (balboa_serve_test.cpp).
 TEST(BalboaPtyBalance, ReportsFivePoleDesignOnTheImuAndEncodersKeepsItUpForTenSecondsInRealTime) {
   const std::string preset = "balboa-seed002";
   const ProtocolSpec protocol = load_protocol(load_plant(preset).protocol);
-  BalboaRockyHost rocky(protocol.telemetry, protocol.command, report_five_pole_gains());
+  BalboaPacketHost host(protocol.telemetry, protocol.command, controllers::RockyGains::five_pole_design());
+  const controllers::BalboaRockyHost& rocky = host.rocky;
   TempDir dir;
   ServeProcess server(serve_args(preset, dir));
   ControlClient control(control_port(server.ready_line()));
@@ -286,10 +271,10 @@ TEST(BalboaPtyBalance, ReportsFivePoleDesignOnTheImuAndEncodersKeepsItUpForTenSe
   int max_command = 0;
   LoopGaps gaps;
   while (!monitor || seconds_since(released) < kRunS) {
-    ASSERT_LT(cycles, 400 + 3 * static_cast<int>(kRunS / kPeriodS)) << "never armed: arms " << rocky.arms;
+    ASSERT_LT(cycles, 400 + 3 * static_cast<int>(kRunS / kPeriodS)) << "never armed: arms " << rocky.arms();
     skipped_ticks += timer.wait();
     if (monitor) gaps.tick();
-    const auto command = rocky.step(packet);
+    const auto command = host.step(packet);
     const std::vector<std::uint8_t> sent(command.begin(), command.end());
     serial.write(sent);
     packet = serial.read(size, 2.0);
@@ -298,9 +283,9 @@ TEST(BalboaPtyBalance, ReportsFivePoleDesignOnTheImuAndEncodersKeepsItUpForTenSe
     if (!std::equal(sent.begin(), sent.end(), packet.begin() + static_cast<long>(echo_at))) ++echo_mismatches;
     if (monitor) {
       ++packets;
-      max_command = std::max({max_command, std::abs(int{rocky.command.first}), std::abs(int{rocky.command.second})});
+      max_command = std::max({max_command, std::abs(int{rocky.command().first}), std::abs(int{rocky.command().second})});
     }
-    if (!monitor && rocky.arms > 0) {
+    if (!monitor && rocky.arms() > 0) {
       set_state(control, {{"tilt_rate_rad_s", kReleaseRate}});
       monitor = std::make_unique<TrueStateMonitor>(control_port(server.ready_line()), "tilt_rad", kMonitorS);
       released = std::chrono::steady_clock::now();
@@ -312,11 +297,11 @@ TEST(BalboaPtyBalance, ReportsFivePoleDesignOnTheImuAndEncodersKeepsItUpForTenSe
   const auto& m = monitor->summary();
   std::cout << "[balance] " << preset << ": armed after " << cycles - packets << " cycles; " << packets << " packets in "
             << run_s << " s (" << skipped_ticks << " ticks skipped, longest gap " << gaps.max_s * 1e3 << " ms, real-time priority " << (priority.granted() ? "yes" : "no") << "); true |tilt| max " << m.max_abs << " rad at "
-            << m.max_abs_at_s << " s over " << m.samples << " samples, final " << m.last << "; trips " << rocky.trips
+            << m.max_abs_at_s << " s over " << m.samples << " samples, final " << m.last << "; trips " << rocky.trips()
             << "; max |command| " << max_command << "; final true state " << final_state.dump() << "\n";
   ASSERT_TRUE(m.error.empty()) << m.error;
-  EXPECT_EQ(rocky.arms, 1);
-  EXPECT_EQ(rocky.trips, 0) << "the sketch's 0.78 rad shutoff cut the motors";
+  EXPECT_EQ(rocky.arms(), 1);
+  EXPECT_EQ(rocky.trips(), 0) << "the sketch's 0.78 rad shutoff cut the motors";
   EXPECT_GE(m.samples, 100);
   EXPECT_LT(m.max_abs, kUprightBand);
   EXPECT_LT(std::abs(final_state.at("tilt_rad").get<double>()), 0.5 * kUprightBand);

@@ -24,10 +24,10 @@ class LqrHost final : public HostController {
     x_.resize(static_cast<Eigen::Index>(names.size()));
   }
 
-  double command(double) override {
+  void command(double, std::span<double> out) override {
     for (std::size_t i = 0; i < index_.size(); ++i) x_[static_cast<Eigen::Index>(i)] = measurements_[index_[i]];
     const double u = gain_.u_eq - gain_.K.dot(x_ - gain_.x_eq);
-    return std::clamp(u, -u_max_, u_max_);
+    out[0] = std::clamp(u, -u_max_, u_max_);
   }
 
  private:

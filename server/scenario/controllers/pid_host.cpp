@@ -62,13 +62,13 @@ class PidHost final : public HostController {
     if (ref_filter_s_ < 0) throw ConfigError(ctx.where + ".ref_filter_s: expected >= 0");
   }
 
-  double command(double t) override {
+  void command(double t, std::span<double> out) override {
     const double y = measurements_[y_];
     reference_ = ref_.at(t);
     if (!started_) shaped_ = ref_filter_s_ > 0 ? y : reference_;
     started_ = true;
     shaped_ += ref_filter_s_ > 0 ? period_s_ / (period_s_ + ref_filter_s_) * (reference_ - shaped_) : reference_ - shaped_;
-    return pid_.update(shaped_, y, period_s_);
+    out[0] = pid_.update(shaped_, y, period_s_);
   }
   [[nodiscard]] std::vector<Column> columns() const override {
     return {{"reference", ""}, {"shaped_reference", ""}, {"pid_integral", ""}};

@@ -98,10 +98,10 @@ class SwingUpHost final : public HostController {
  public:
   explicit SwingUpHost(const ControllerContext& ctx) : SwingUpHost(ctx, lqr_gain(ctx)) {}
 
-  double command(double) override {
+  void command(double, std::span<double> out) override {
     const controllers::FurutaState x{measurements_[index_[0]], measurements_[index_[2]], measurements_[index_[1]],
                                      measurements_[index_[3]]};
-    return law_.update(x);
+    out[0] = law_.update(x);
   }
   [[nodiscard]] std::vector<Column> columns() const override { return {{"swingup_mode", ""}, {"catches", ""}}; }
   void values(std::span<double> out) const override {

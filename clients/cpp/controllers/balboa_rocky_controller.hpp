@@ -3,11 +3,12 @@
 // angle pre-processing with the del_theta drift filter, the 0.3 s start dwell, GetMotorAndAngle-
 // Measurements, BalanceRocky with the final tuned gains, and the 0.78 rad shutoff. 32-bit float
 // arithmetic as on the AVR, the sketch's constants as written (3.14159, fixed 0.01 s steps).
-// Used by the balboa_text firmware and by a host closing the same loop over the binary protocol.
+// Used on board by the balboa_text firmware emulation (server/devices) and, behind the host-side sensor
+// integration of balboa_rocky_host.hpp, by hosts closing the same loop over the binary protocol.
 #include <algorithm>
 #include <cstdint>
 
-namespace hilbench {
+namespace hilbench::controllers {
 
 struct RockySensors {
   std::int32_t angle_mdeg = 0;      // Balance.cpp's `angle` (millidegrees, IMU frame)
@@ -17,6 +18,7 @@ struct RockySensors {
   std::int16_t speed_right = 0;
 };
 
+// Defaults: the sketch's final tuned gains (§8.3), the report's base constants times its tuning factors.
 struct RockyGains {
   float kp = 2001.8f / 1.5f;
   float ki = 9284.1f / 2.0f;
@@ -24,6 +26,24 @@ struct RockyGains {
   float jp = 4.268f * 5.0f;
   float ji = -87.8864f / 10.0f;
   float sync_gain = 1000.0f;
+
+  // The report's 5-pole placement, Kp 2001.8, Ki 9284.1, Ci −4.3075, Jp 4.268, Ji −87.8864 (seed_002.md
+  // §3.3: poles −α/3 ×3 and −0.1 ×2 for the left motor's α = 22.3146; the sketch's base constants before
+  // its tuning factors), in the sign of the report's own design, Mfb = M/(1 + M·J): u = K(s)·θ − J(s)·v,
+  // i.e. the sketch's sum v_d = Kp θ + Ki ∫θ + Jp v + Ji x + Ci ∫x with Jp, Ji, Ci negated. In the linear
+  // model, sampled at 10 ms with a host's one-sample delay and the sketch's del_theta filter, that loop is
+  // stable (slowest mode −0.045 /s, plus the marginal mode of where the robot comes to rest); the same
+  // numbers added as the sketch writes them leave a mode at +0.31 /s, and the tuned gains one at
+  // +0.62 /s (+0.32 without del_theta).
+  static RockyGains five_pole_design() {
+    RockyGains g;
+    g.kp = 2001.8f;
+    g.ki = 9284.1f;
+    g.jp = -4.268f;
+    g.ji = 87.8864f;
+    g.ci = 4.3075f;
+    return g;
+  }
 };
 
 class RockyController {
@@ -99,4 +119,4 @@ class RockyController {
   }
 };
 
-}  // namespace hilbench
+}  // namespace hilbench::controllers
