@@ -76,6 +76,7 @@ add_library(hilbench_server OBJECT
   scenario/scenario_runner.cpp
   scenario/inprocess_run.cpp
   scenario/external_host_run.cpp
+  scenario/listening_run.cpp
   scenario/junit_writer.cpp
   scenario/plot_writer.cpp
   scenario/run_outputs.cpp

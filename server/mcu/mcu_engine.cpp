@@ -151,6 +151,11 @@ void McuEngine::run_until(BenchNs t) {
   }
 }
 
+void McuEngine::listen_until(BenchNs t) {
+  lockstep_horizon_ = std::max(lockstep_horizon_, t);
+  run_until(t);
+}
+
 void McuEngine::run_event(BenchNs at, const Event& event) {
   switch (event.kind) {
     case Event::Kind::setup_step:

@@ -69,6 +69,9 @@ class McuEngine final : private McuPorts {
 
   // Runs every boot step and loop iteration due up to t.
   void run_until(BenchNs t);
+  // Lockstep with a host that only listens (a device that takes no commands runs its own loop): with no
+  // host bytes to pace it, the host's sample instants are the clock; the loop runs up to t.
+  void listen_until(BenchNs t);
   [[nodiscard]] std::optional<BenchNs> next_event_time() const;
   // Bytes scheduled for the host since the last call, in release order.
   [[nodiscard]] std::vector<ScheduledByte> take_scheduled();

@@ -26,7 +26,7 @@ const RegisteredController* ControllerRegistry::find(const std::string& type) co
 }
 
 std::string ControllerRegistry::known() const {
-  std::string out = "command";
+  std::string out = "command, listen";  // the runner's own host kinds, then the registered controllers
   for (const auto& c : controllers_) out += ", " + c.type;
   return out;
 }

@@ -52,7 +52,7 @@ class ControllerRegistry {
   static ControllerRegistry& instance();
   bool add(RegisteredController c);
   [[nodiscard]] const RegisteredController* find(const std::string& type) const;
-  [[nodiscard]] std::string known() const;  // "command, balboa_rocky, lqr, open_loop, pid, swingup_lqr"
+  [[nodiscard]] std::string known() const;  // "command, listen, balboa_rocky, lqr, open_loop, pid, swingup_lqr"
 
  private:
   std::vector<RegisteredController> controllers_;

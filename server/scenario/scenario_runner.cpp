@@ -55,14 +55,22 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
   } catch (const ConfigError& e) {
     throw ConfigError(relabel(file + ": plant (protocol)", e));
   }
-  if (protocol_.command.fields().empty()) {
-    throw ConfigError(file + ": plant: protocol '" + protocol_.name + "' takes no commands; a scenario's host drives the device through them");
-  }
-
   // The controller section's own keys.
   const std::string cw = file + ": controller";
   external_ = scenario_.controller_type == "command";
-  if (external_) {
+  if (external_) host_ = HostKind::external;
+  if (scenario_.controller_type == "listen") host_ = HostKind::listening;
+  const bool commands = !protocol_.command.fields().empty();
+  if (!commands && host_ != HostKind::listening) {
+    throw ConfigError(file + ": plant: protocol '" + protocol_.name + "' takes no commands: its device runs its own loop; listen to it with \"controller\": {\"type\": \"listen\"}");
+  }
+  if (host_ == HostKind::listening) {
+    reject_unknown_keys(scenario_.controller, {"type", "period_s"}, cw);
+    if (commands || !protocol_.telemetry_line) {
+      throw ConfigError(cw + ".type: listen is for a device that takes no commands and prints text lines; protocol '" + protocol_.name +
+                        "' takes commands: drive it with a controller");
+    }
+  } else if (external_) {
     reject_unknown_keys(scenario_.controller, {"type", "period_s", "argv", "timeout_s"}, cw);
     const auto it = scenario_.controller.find("argv");
     if (it == scenario_.controller.end() || !it->is_array() || it->empty()) throw ConfigError(cw + ".argv: expected a non-empty array of strings");
@@ -174,12 +182,14 @@ void ScenarioRunner::build_catalog(const nlohmann::json& stats) {
     if (protocol_.command.fields().size() == 1) catalog_.add_alias("command." + f.name, catalog_.resolve("command", ""));
   }
   col_telemetry_ = trace_.columns().size();
-  for (const auto& f : protocol_.telemetry.fields()) {
-    const std::size_t c = trace_.add_column("telemetry." + f.name, f.unit);
-    catalog_.add_column("telemetry." + f.name, c, f.unit);
+  std::vector<std::pair<std::string, std::string>> telemetry_fields;  // packet fields, or the text line's
+  for (const auto& f : protocol_.telemetry.fields()) telemetry_fields.emplace_back(f.name, f.unit);
+  if (protocol_.telemetry_line) {
+    for (const auto& f : protocol_.telemetry_line->fields()) telemetry_fields.emplace_back(f.name, f.unit);
   }
-  for (const auto& f : protocol_.telemetry.fields()) {
-    if (!catalog_.has(f.name)) catalog_.add_alias(f.name, catalog_.resolve("telemetry." + f.name, ""));
+  for (const auto& [name, unit] : telemetry_fields) catalog_.add_column("telemetry." + name, trace_.add_column("telemetry." + name, unit), unit);
+  for (const auto& [name, unit] : telemetry_fields) {
+    if (!catalog_.has(name)) catalog_.add_alias(name, catalog_.resolve("telemetry." + name, ""));
   }
   col_extra_ = trace_.columns().size();
   if (controller_) {
@@ -195,7 +205,12 @@ void ScenarioRunner::build_catalog(const nlohmann::json& stats) {
     if (guards[i].name.rfind("impact", 0) == 0) guard_impacts_.push_back(i);
   }
   if (!guard_impacts_.empty()) catalog_.add_counter("stopper_contacts");
-  catalog_.add_counter(external_ ? "host_exit_code" : "host_bad_replies");
+  if (host_ == HostKind::listening) {
+    catalog_.add_counter("telemetry_lines");
+    catalog_.add_counter("other_lines");
+  } else {
+    catalog_.add_counter(external_ ? "host_exit_code" : "host_bad_replies");
+  }
 }
 
 void ScenarioRunner::check_signals() {
@@ -262,8 +277,14 @@ std::map<std::string, double> ScenarioRunner::counters() {
   for (std::size_t i = 0; i < guards.size(); ++i) out["events." + guards[i].name] = static_cast<double>(plant.event_counts()[i]);
   for (const std::size_t i : guard_impacts_) impacts += static_cast<double>(plant.event_counts()[i]);
   if (!guard_impacts_.empty()) out["stopper_contacts"] = impacts;
-  if (external_) out["host_exit_code"] = host_exit_code_ ? *host_exit_code_ : kNaN;
-  else out["host_bad_replies"] = static_cast<double>(host_bad_replies_);
+  if (host_ == HostKind::listening) {
+    out["telemetry_lines"] = static_cast<double>(telemetry_lines_);
+    out["other_lines"] = static_cast<double>(other_lines_);
+  } else if (external_) {
+    out["host_exit_code"] = host_exit_code_ ? *host_exit_code_ : kNaN;
+  } else {
+    out["host_bad_replies"] = static_cast<double>(host_bad_replies_);
+  }
   return out;
 }
 
@@ -278,7 +299,7 @@ void ScenarioRunner::take_checkpoints(double t, bool final) {
   trace_.snapshot(t, counters());
 }
 
-void ScenarioRunner::record_row(double t, const PacketBuffer* telemetry, const PacketBuffer* command) {
+void ScenarioRunner::record_row(double t, const PacketBuffer* telemetry, const PacketBuffer* command, const TextLine* line) {
   PlantSimulator& plant = session_->plant();
   trace_.begin_row(t);
   trace_.set(col_plant_t_, plant.time() - plant_t0_);
@@ -295,6 +316,9 @@ void ScenarioRunner::record_row(double t, const PacketBuffer* telemetry, const P
   for (std::size_t i = 0; i < protocol_.command.fields().size(); ++i) trace_.set(col_command_ + i, command ? command->get_number(i) : kNaN);
   if (telemetry != nullptr) {
     for (std::size_t i = 0; i < telemetry->layout().fields().size(); ++i) trace_.set(col_telemetry_ + i, telemetry->get_number(i));
+  }
+  if (line != nullptr) {
+    for (std::size_t i = 0; i < line->layout().fields().size(); ++i) trace_.set(col_telemetry_ + i, line->get_number(i));
   }
   if (controller_ && command != nullptr) controller_->values(extra_values_);
   for (std::size_t i = 0; i < extra_values_.size(); ++i) trace_.set(col_extra_ + i, extra_values_[i]);
@@ -336,7 +360,8 @@ RunResult ScenarioRunner::run() {
   result.file = scenario_.file;
   result.seed = seed_;
   trace_.reserve_rows(static_cast<std::size_t>(scenario_.duration_s / scenario_.period_s) + 2);
-  if (external_) run_external(result);
+  if (host_ == HostKind::external) run_external(result);
+  else if (host_ == HostKind::listening) run_listening(result);
   else run_in_process(result);
   take_checkpoints(trace_.rows() > 0 ? trace_.t(trace_.rows() - 1) : 0.0, true);
   result.counters = session_->stats_json();

@@ -2,7 +2,9 @@
 // Runs one scenario against the device session (ServeSession: plant, MCU engine, faults, control
 // handler), exactly as `hilbench serve` would serve it, in lockstep:
 //   - in-process controllers talk bytes over a MemoryTransport (inprocess_run.cpp);
-//   - an external host ("type": "command") runs as a child process on a real pty (external_host_run.cpp).
+//   - an external host ("type": "command") runs as a child process on a real pty (external_host_run.cpp);
+//   - a listening host ("type": "listen") for a device that takes no commands and runs its own loop (the
+//     Balboa report's sketch): it parses the text lines the device prints (listening_run.cpp).
 // Everything is checked when the runner is built (plant, overrides, events against a dry session,
 // signals, controller), so a bad file fails before the run starts. Events go through
 // ServeSession::control(), the control channel's own handler.
@@ -23,6 +25,7 @@
 #include "host_controller.hpp"
 #include "measurements.hpp"
 #include "metrics.hpp"
+#include "protocol/text_line_layout.hpp"
 #include "scenario_file.hpp"
 #include "serve/serve_session.hpp"
 #include "signal_catalog.hpp"
@@ -65,7 +68,7 @@ class ScenarioRunner {
   void check_signals();
   [[nodiscard]] ServeOptions serve_options() const;
   // telemetry: the latest good packet (nullptr: none this sample); command: what the host sent (nullptr: nothing yet).
-  void record_row(double t, const PacketBuffer* telemetry, const PacketBuffer* command);
+  void record_row(double t, const PacketBuffer* telemetry, const PacketBuffer* command, const TextLine* line = nullptr);
   void fire_events(double t, RunResult& result);
   void take_checkpoints(double t, bool final);
   [[nodiscard]] std::map<std::string, double> counters();
@@ -73,6 +76,7 @@ class ScenarioRunner {
   void apply_initial_state() { apply_state(scenario_.initial); }
   void run_in_process(RunResult& result);
   void run_external(RunResult& result);
+  void run_listening(RunResult& result);
   void judge(RunResult& result);
 
   Scenario scenario_;
@@ -80,7 +84,9 @@ class ScenarioRunner {
   std::uint64_t seed_;
   PlantDefinition nominal_;  // the plant file as loaded (signal names, designs)
   ProtocolSpec protocol_;
-  bool external_ = false;
+  enum class HostKind { in_process, external, listening };
+  HostKind host_ = HostKind::in_process;
+  bool external_ = false;  // host_ == external
   std::vector<std::string> argv_;
   double host_timeout_s_ = 120.0;
 
@@ -99,6 +105,7 @@ class ScenarioRunner {
   std::size_t next_event_ = 0;
   double plant_t0_ = 0.0;
   std::uint64_t host_bad_replies_ = 0;
+  std::uint64_t telemetry_lines_ = 0, other_lines_ = 0;  // a listening host's parsed and other lines
   std::optional<int> host_exit_code_;
   std::vector<std::size_t> guard_impacts_;
 };

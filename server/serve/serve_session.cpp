@@ -538,6 +538,12 @@ void ServeSession::on_received(std::span<const std::uint8_t> raw, std::int64_t m
   pump();
 }
 
+void ServeSession::listen_until(std::int64_t t) {
+  std::lock_guard lock(mutex_);
+  engine_->listen_until(t);
+  pump();
+}
+
 void ServeSession::pump() {
   follow_host_baud();  // a host may change its speed at any time without reopening
   if (options_.clock == ClockMode::lockstep) {

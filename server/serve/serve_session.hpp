@@ -52,6 +52,9 @@ class ServeSession {
   [[nodiscard]] PlantSimulator& plant() { return *plant_; }
   [[nodiscard]] const McuEngine& engine() const { return *engine_; }
   [[nodiscard]] const ProtocolSpec& protocol() const { return protocol_; }
+  // Lockstep, for a host that only listens to a device without commands: runs the device up to bench
+  // time t (McuEngine::listen_until) and writes what it printed to the transport.
+  void listen_until(std::int64_t t);
 
  private:
   void on_opened(std::int64_t mono);

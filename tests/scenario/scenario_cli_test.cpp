@@ -140,7 +140,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"negative time", "/assert/0/from_s", "-1", "assert[0].from_s: -1 s is outside the run [0, 10] s"},
         BadFile{"unknown event", "/events/0", R"({"at_s": 1, "poke": {}})", "events[0].poke: unknown event (known: tap, fault"},
         BadFile{"bad event request", "/events/0", R"({"at_s": 1, "fault": {"name": "gremlins"}})", "events[0].fault: unknown fault 'gremlins'"},
-        BadFile{"unknown controller", "/controller/type", "\"fuzzy\"", "controller.type: unknown controller 'fuzzy' (known: command, balboa_rocky, lqr"},
+        BadFile{"unknown controller", "/controller/type", "\"fuzzy\"", "controller.type: unknown controller 'fuzzy' (known: command, listen, balboa_rocky, lqr"},
         BadFile{"unknown controller key", "/controller/kp", "1", "controller.kp: unknown key"},
         BadFile{"counter with a curve metric", "/assert/0", R"({"signal": "commands", "metric": "max", "below": 1})",
                 "assert[0].metric: 'commands' is a counter: use count"},
@@ -154,6 +154,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "controller.command.thrust: aeroshield.command: no field \"thrust\" (fields: control)"},
         BadFile{"plant whose protocol takes no commands", "/plant", "\"balboa-seed002-firmware\"",
                 "plant: protocol 'balboa-text' takes no commands"},
+        BadFile{"listening to a device that takes commands", "/controller", R"({"type": "listen", "period_s": 0.02})",
+                "controller.type: listen is for a device that takes no commands and prints text lines; protocol 'aeroshield' takes commands"},
         BadFile{"unknown integrator", "/overrides", R"({"integrator": {"method": "euler"}})",
                 "overrides.integrator.method: expected \"cvode\" or \"rk4\", got \"euler\""}),
     [](const ::testing::TestParamInfo<BadFile>& info) {
