@@ -69,6 +69,12 @@ int run_serve(const cli::ParsedOptions& options) {
   const ServeOptions serve = parse_serve_options(options);
   boost::asio::io_context io;
   ServeSession session(io, serve);
+  // Lockstep time is paced by the host's commands; a device that takes none would never run its loop.
+  if (serve.clock == ClockMode::lockstep && session.protocol().command.fields().empty()) {
+    throw cli::UsageError("hilbench serve: --clock lockstep: protocol '" + session.protocol().name +
+                          "' takes no commands, so no host bytes can pace its loop; serve it in real time, or listen to it in "
+                          "lockstep from a scenario (hilbench run, \"controller\": {\"type\": \"listen\"})");
+  }
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
   std::cout << session.start() << std::endl;  // flushed: scripts wait for this line

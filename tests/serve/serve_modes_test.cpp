@@ -235,7 +235,9 @@ TEST(ServeCli, BadOptionsAreOneLineErrors) {
            {{"serve", "--link", "/", "--boot-ms", "1"}, "--link /: exists and is not a symlink"},
            {{"serve", "--attach", "/nonexistent/tty"}, "--attach /nonexistent/tty"},
            {{"serve", "--tcp", "127.0.0.1:99999"}, "--tcp: '99999' is not a port number"},
-           {{"serve", "--pwm", "wrap"}, "--pwm: expected saturate or avr"}}) {
+           {{"serve", "--pwm", "wrap"}, "--pwm: expected saturate or avr"},
+           {{"serve", "--plant", "balboa-seed002-firmware", "--clock", "lockstep", "--tcp", "127.0.0.1:0"},
+            "--clock lockstep: protocol 'balboa-text' takes no commands"}}) {
     const ProcessResult r = run_hilbench(args);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
