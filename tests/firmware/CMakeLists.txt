@@ -37,3 +37,7 @@ function(hilbench_firmware_octave_test name script)
   set_tests_properties(Firmware.Octave.${name} PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 endfunction()
 hilbench_firmware_octave_test(ExchangesAndDecodesPackets exchange_test.m)
+# Issue 9 (a): the Octave PID example in lockstep against the sketch settles as it does against serve
+# (the driver runs it against both and compares the angle traces the script writes).
+hilbench_firmware_octave_test(PidSettlesInLockstepLikeServe pid_lockstep_test.m --clock lockstep --ts 0.02
+                              --like-serve pid_lockstep.csv -- --clock lockstep --ts 0.02 --baud auto)

@@ -6,13 +6,9 @@ temporary directory (its pty link lives there), is stopped with SIGINT and waite
 having removed its link; one that does not stop is killed and the test fails. Exit 77: skipped
 (pyserial missing for this interpreter).
 """
-import json
 import os
-import shutil
-import signal
 import subprocess
 import sys
-import tempfile
 
 try:
     import serial  # noqa: F401
@@ -25,6 +21,8 @@ SOURCE = os.path.abspath(os.path.join(HERE, "..", ".."))
 CLIENT_DIR = os.path.join(SOURCE, "clients", "python")
 EXAMPLES = os.path.join(CLIENT_DIR, "examples")
 sys.path.insert(0, CLIENT_DIR)
+sys.path.insert(0, os.path.join(SOURCE, "tests", "support"))
+from hilbench_process import HilbenchProcess  # noqa: E402
 
 HILBENCH = None      # set by main()
 FIRMWARE_DIR = None  # set by main()
@@ -34,58 +32,13 @@ def image(name):
     return os.path.join(FIRMWARE_DIR, name)
 
 
-class Process:
-    """A hilbench subcommand that prints `ready LINK -> SLAVE (...)`, as a context manager."""
+class Process(HilbenchProcess):
+    """A hilbench subcommand that prints `ready LINK -> SLAVE (...)`, as a context manager
+    (tests/support/hilbench_process.py: SIGINT stop, `stopped` counters, link and directory checks)."""
 
     def __init__(self, subcommand, *args, link_name="aeroshield.tty", directory=None, link=True):
-        self.owns_dir = directory is None
-        self.dir = directory or tempfile.mkdtemp(prefix="hilbench-fw-")
-        self.link = os.path.join(self.dir, link_name) if link else None
-        self.cmd = [HILBENCH, subcommand] + (["--link", self.link] if link else []) + list(args)
-        self.proc = None
-        self.stopped = None
-        self.stdout = ""
-        self.stderr = ""
-        self.ready = ""
-
-    def __enter__(self):
-        self.proc = subprocess.Popen(self.cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=self.dir)
-        self.ready = self.proc.stdout.readline()
-        if not self.ready.startswith("ready "):
-            self.proc.kill()
-            out, err = self.proc.communicate(timeout=20)
-            self._cleanup()
-            raise AssertionError(f"{self.cmd[1]} did not get ready: {self.ready!r} {out} {err}")
-        return self
-
-    def stop(self):
-        if self.proc is None or self.proc.returncode is not None:
-            return
-        self.proc.send_signal(signal.SIGINT)
-        try:
-            out, self.stderr = self.proc.communicate(timeout=30)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.communicate(timeout=20)
-            raise AssertionError(f"hilbench {self.cmd[1]} did not stop within 30 s of SIGINT")
-        self.stdout = out
-        lines = [line for line in out.splitlines() if line.startswith("stopped ")]
-        self.stopped = json.loads(lines[-1][len("stopped "):]) if lines else None
-        assert self.proc.returncode == 0, f"hilbench {self.cmd[1]} exited {self.proc.returncode}: {self.stderr}"
-        assert self.link is None or not os.path.lexists(self.link), "the process removes its link at exit"
-
-    def _cleanup(self):
-        if self.owns_dir:
-            shutil.rmtree(self.dir, ignore_errors=True)
-
-    def __exit__(self, *exc):
-        try:
-            self.stop()
-        finally:
-            if self.proc is not None and self.proc.returncode is None:
-                self.proc.kill()
-                self.proc.communicate(timeout=20)
-            self._cleanup()
+        super().__init__(HILBENCH, subcommand, *args, link_name=link_name, directory=directory, link=link,
+                         prefix="hilbench-fw-", stop_timeout_s=30)
 
 
 def firmware(elf="aeroshield_mcu.elf", *args, **kw):

@@ -6,8 +6,12 @@
 %   octave-cli pid_angle.m                      % or run pid_angle in MATLAB
 %
 % Set any of these before running the script to change them (the tests do): port, baud, refs,
-% step_s, Ts, gains. The port defaults to $HILBENCH_PORT, else ./aeroshield.tty. Against a real
-% AeroShield use its serial port and the baud its sketch was built for.
+% step_s, Ts, gains, paced. The port defaults to $HILBENCH_PORT, else ./aeroshield.tty. Against a real
+% AeroShield use its serial port and the baud its sketch was built for. paced (default true) waits
+% for each sample instant on the wall clock; paced = false sends each command as soon as the previous
+% reply is in, for a device in simulated time (`hilbench serve --clock lockstep --ts 0.02` or
+% `hilbench firmware ... --clock lockstep --ts 0.02`, which take command k to arrive k*Ts after the
+% boot packet); the loop then runs as fast as the device answers.
 here = fileparts(mfilename('fullpath'));
 addpath(fullfile(here, '..'));  % AeroShieldHost
 
@@ -19,6 +23,7 @@ if ~exist('baud', 'var'), baud = 115200; end
 if ~exist('refs', 'var'), refs = [30 60 45]; end        % deg
 if ~exist('step_s', 'var'), step_s = 6; end             % s per reference
 if ~exist('Ts', 'var'), Ts = 0.02; end                  % s, sample period
+if ~exist('paced', 'var'), paced = true; end            % false: lockstep, no wall-clock waiting
 if ~exist('gains', 'var')
   % Tuned against hilbench's identified AeroShield model: the loop has the motor lag (92 ms) and
   % about one sample of delay (the angle arrives with the reply, the next command goes out Ts
@@ -31,7 +36,7 @@ host = AeroShieldHost(port, baud);
 fprintf('banner "%s"; boot packet: angle %.2f deg, potentiometer %.1f %%\n', host.BannerText, ...
         host.BootPacket.output, host.BootPacket.potentiometer);
 try
-  samples = pid_steps(host, refs, step_s, gains, Ts, true, true);
+  samples = pid_steps(host, refs, step_s, gains, Ts, paced, true);
   host.step(0);  % motor off before letting go of the port
 catch err
   host.close();

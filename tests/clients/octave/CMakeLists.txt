@@ -11,7 +11,8 @@ function(octave_client_test name script)
   add_test(NAME OctaveClient.${name}
            COMMAND ${SYSTEM_PYTHON3_FOR_OCTAVE} ${octave_driver} ${OCTAVE_CLI} $<TARGET_FILE:hilbench>
                    ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
-  set_tests_properties(OctaveClient.${name} PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+  # No __pycache__ in the source tree (the driver imports tests/support/hilbench_process.py).
+  set_tests_properties(OctaveClient.${name} PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 endfunction()
 
 octave_client_test(PidLoopSettlesAndEchoesEveryCommand pid_closed_loop_test.m)
@@ -20,3 +21,5 @@ octave_client_test(StepResponseExampleLogsCsv step_response_log_test.m)
 octave_client_test(NoBannerIsAnError no_banner_test.m --silent-pty -- --baud 250000)
 octave_client_test(ShortPacketIsAnError short_packet_test.m -- --baud auto --control 127.0.0.1:0)
 octave_client_test(TimeoutIsAnError timeout_test.m -- --baud auto --fault rx_drop:p=1)
+# pid_angle.m with paced = false: 18 simulated seconds in about a second of wall time.
+octave_client_test(PidSettlesInLockstep pid_lockstep_test.m -- --clock lockstep --ts 0.02 --baud auto)
