@@ -93,16 +93,6 @@ class Child {
   std::optional<int> status_;
 };
 
-// Whether process `pid` has `device` open (one of its /proc/PID/fd links points at it).
-bool has_open(pid_t pid, const std::filesystem::path& device) {
-  std::error_code ec;
-  for (const auto& fd : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
-    std::error_code e2;
-    if (std::filesystem::read_symlink(fd.path(), e2) == device) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 void ScenarioRunner::run_external(RunResult& result) {
@@ -147,15 +137,8 @@ void ScenarioRunner::run_external(RunResult& result) {
   PacketBuffer command(protocol_.command);
   const auto begin = std::chrono::steady_clock::now();
   const auto deadline = begin + std::chrono::duration<double>(host_timeout_s_);
-  // In lockstep the boot takes no wall time, so the banner would be written the instant the host opens
-  // the port, and pyserial flushes its input at the end of open() (tcflush): the banner could be lost
-  // in that window, which a real 2 s boot never hits. So the open event is only handled once the host
-  // has had the port open for a moment. Wall time only; simulated time and the bytes are unchanged.
-  const std::filesystem::path slave = std::filesystem::read_symlink(o.link);
-  while (!has_open(child.pid(), slave) && !child.poll() && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // The open is handled once the host has settled in open() (ServeSession::on_opened: pyserial flushes
+  // its input at the end of open(), which would lose an instant lockstep banner).
   std::chrono::steady_clock::time_point loop_start{};
   bool booted = false;
   std::uint64_t seen_commands = 0;
