@@ -13,7 +13,9 @@ add_library(hilbench_firmware OBJECT
   avr_image.cpp
   avr_machine.cpp
   as5600_twi_slave.cpp
+  avr_twi_master.cpp
   uart_bridge.cpp
+  uart_frame_timing.cpp
   aeroshield_board.cpp
   firmware_runner.cpp
   ../commands/firmware_command.cpp

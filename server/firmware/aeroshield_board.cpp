@@ -20,8 +20,8 @@ AeroShieldBoard::AeroShieldBoard(AvrMachine& machine, PlantSimulator& plant, con
   const FirmwareConfig config(protocol, {"timing", "boot", "sensor", "potentiometer", "actuator"});
   magnet_rest_rad_ = config.number("sensor", "magnet_rest_deg", 137.0, -360, 720) * std::numbers::pi / 180.0;
   full_scale_vrms_ = config.number("actuator", "full_scale_vrms", 3.7, 0, 1e9);
-  twi_ = std::make_unique<As5600TwiSlave>(
-      machine.avr(), sensor_, [this] { latch_magnet(); }, [this] { return machine_.now_ns(); });
+  twi_ = std::make_unique<As5600TwiSlave>(sensor_, [this] { latch_magnet(); });
+  bus_ = std::make_unique<AvrTwiMaster>(machine.avr(), *twi_, [this] { return machine_.now_ns(); });
   set_potentiometer(config.number("potentiometer", "default_percent", 50.0, 0, 100));
   latch_magnet();
 }

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "as5600_twi_slave.hpp"
+#include "avr_twi_master.hpp"
 #include "avr_machine.hpp"
 #include "plant/plant_simulator.hpp"
 #include "plant/sensors/as5600.hpp"
@@ -52,6 +53,7 @@ class AeroShieldBoard {
   std::uint8_t last_[4] = {0xFF, 0xFF, 0xFF, 0xFF};
   As5600 sensor_;
   std::unique_ptr<As5600TwiSlave> twi_;
+  std::unique_ptr<AvrTwiMaster> bus_;  // the MCU's TWI, timed on the bus, driving twi_
   double magnet_rest_rad_ = 0.0;
   double full_scale_vrms_ = 3.7;
   std::uint8_t pwm_ = 0;

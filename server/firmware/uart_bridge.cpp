@@ -4,7 +4,7 @@
 
 namespace hilbench {
 
-UartBridge::UartBridge(avr_t* avr, char uart) : avr_(avr), uart_(uart) {
+UartBridge::UartBridge(avr_t* avr, char uart) : avr_(avr), uart_(uart), frame_timing_(avr, uart) {
   quiet_console();
   input_ = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ(uart), UART_IRQ_INPUT);
   avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ(uart), UART_IRQ_OUTPUT), &UartBridge::on_tx, this);

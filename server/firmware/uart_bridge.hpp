@@ -8,6 +8,8 @@
 #include <functional>
 #include <vector>
 
+#include "uart_frame_timing.hpp"
+
 struct avr_t;
 struct avr_irq_t;
 
@@ -50,6 +52,7 @@ class UartBridge {
 
   avr_t* avr_;
   char uart_;
+  UartFrameTiming frame_timing_;  // corrects simavr's frame time (no phantom parity bit)
   avr_irq_t* input_ = nullptr;
   std::function<std::int64_t()> clock_;
   bool xon_ = true;

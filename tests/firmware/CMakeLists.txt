@@ -18,6 +18,8 @@ endfunction()
 
 hilbench_firmware_test(DeviceSketch.BannerBootEcho test_device_sketch.py 90
                        DeviceSketch.test_banner_boot_packet_and_bit_exact_echo_in_real_time)
+hilbench_firmware_test(DeviceSketch.BusAndWireTimingMatchTheSeed test_device_sketch.py 120
+                       DeviceSketch.test_bus_and_wire_timing_match_the_seed_in_simulated_time)
 hilbench_firmware_test(DeviceSketch.PidSettlesLikeServe test_device_sketch.py 200
                        DeviceSketch.test_pid_example_settles_in_lockstep_like_serve)
 hilbench_firmware_test(Differential.ServeVsSketchInLockstep test_differential.py 200)

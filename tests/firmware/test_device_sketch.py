@@ -56,6 +56,27 @@ class DeviceSketch(unittest.TestCase):
         self.assertEqual(fw.stopped["uart_rx_bytes"], 4 * len(payloads))
         self.assertGreater(fw.stopped["i2c_reads"], len(payloads))
 
+    def test_bus_and_wire_timing_match_the_seed_in_simulated_time(self):
+        # The sketch built for 115200 baud (the seed's measurement), in lockstep: simulated time only, so
+        # the numbers are the firmware's own and the same on any machine. The AS5600 read is timed on the
+        # bus (pointer-write START to read STOP) at Wire's 100 kHz; the cycle runs from the command's first
+        # byte on the wire to the end of the 24-byte reply.
+        with firmware("aeroshield_mcu_115200.elf", "--clock", "lockstep", "--ts", "0.02") as fw:
+            host = AeroShieldHost(timeout=5.0, banner_timeout=30.0)
+            host.open(fw.link, baud=115200)
+            for k in range(20):
+                host.step(10.0 + k)
+            host.close()
+            fw.stop()
+        s = fw.stopped
+        self.assertAlmostEqual(s["uart_baud"], 16e6 / (8 * 17), places=3, msg="UBRR0 16 with U2X0: 117647 baud")
+        self.assertEqual(s["exchanges"], 20)
+        # Seed: 546.3 us on the oscilloscope. 29 + 20 SCL periods of 10 us plus the Wire library's code.
+        self.assertTrue(530 <= s["i2c_read_us_mean"] <= 560, s)
+        # Seed: 3156 us. 4 + 24 frames of 10 bits at 117647 baud are 2380 us of it (11 bits, as simavr
+        # counts a frame without our correction, would be 2618 us and a cycle of about 3400 us).
+        self.assertTrue(3100 <= s["exchange_us_mean"] <= 3250, s)
+
     def test_pid_example_settles_in_lockstep_like_serve(self):
         steps, step_s = "30,50", "4"
         results = {}
@@ -77,8 +98,10 @@ class DeviceSketch(unittest.TestCase):
         # own instruction timing differs from serve's model by some microseconds per cycle).
         worst = max(abs(float(x["angle_deg"]) - float(y["angle_deg"])) for x, y in zip(a, b))
         self.assertLess(worst, 1.5, f"closed-loop angle traces differ by up to {worst:.3f} deg")
+        # Settled at 50 deg the loop still hovers by a few sensor codes (0.066 deg each: the integrator
+        # against the friction), and two hovering loops need not be in phase: at most 6 codes apart.
         for x, y in zip(a[-25:], b[-25:]):
-            self.assertLess(abs(float(x["angle_deg"]) - float(y["angle_deg"])), 0.3)
+            self.assertLess(abs(float(x["angle_deg"]) - float(y["angle_deg"])), 0.4)
         self.assertTrue(all(math.isfinite(float(r["angle_deg"])) for r in b))
 
 

@@ -11,7 +11,6 @@ import unittest
 import firmware_fixture
 from firmware_fixture import firmware, serve
 
-from hilbench_client.errors import NoBannerError
 from hilbench_client.host import AeroShieldHost
 
 SENSOR_STEP_DEG = 270.0 / 4096.0
@@ -40,15 +39,9 @@ def run(process):
 
 class Differential(unittest.TestCase):
     def test_serve_and_firmware_agree_packet_by_packet(self):
-        # serve's lockstep boot takes no wall time, so its banner can beat pyserial's open() flush (a
-        # serve + pyserial race, not the firmware's: its boot is 2 simulated seconds): retried.
-        for attempt in range(3):
-            try:
-                ref, ref_raw, payloads = run(serve("--clock", "lockstep", "--ts", "0.02"))
-                break
-            except NoBannerError:
-                if attempt == 2:
-                    raise
+        # serve handles a lockstep open once pyserial has finished open() (and its input flush), so its
+        # instant banner is not lost: no retry.
+        ref, ref_raw, payloads = run(serve("--clock", "lockstep", "--ts", "0.02"))
         fw, fw_raw, _ = run(firmware("aeroshield_mcu.elf", "--clock", "lockstep", "--ts", "0.02"))
         self.assertEqual(len(ref), len(fw))
         worst = 0.0
