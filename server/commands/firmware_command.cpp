@@ -39,10 +39,25 @@ FirmwareRunOptions parse_firmware_options(const cli::ParsedOptions& o) {
   } else {
     throw cli::UsageError("hilbench firmware: --clock: expected real or lockstep, got '" + clock + "'");
   }
-  if (f.role == FirmwareRole::controller && f.clock == FirmwareClock::lockstep) {
-    // The controller's own millis() schedule is the clock of that loop; lockstep would need the device's
-    // reply times in simulated time, which a pty to another process does not carry.
-    throw cli::UsageError("hilbench firmware: --role controller runs with --clock real (lockstep is for --role device)");
+  f.in_process = o.has("in-process");
+  if (f.in_process) {
+    if (f.role != FirmwareRole::controller) throw cli::UsageError("hilbench firmware: --in-process is for --role controller (the device it talks to)");
+    if (o.has("link") || o.has("attach")) throw cli::UsageError("hilbench firmware: --in-process has no tty: drop --link/--attach");
+  }
+  for (const char* key : {"boot-ms", "seed", "record"}) {
+    if (o.has(key) && !f.in_process) throw cli::UsageError(std::string("hilbench firmware: --") + key + " sets the in-process device: give --in-process");
+  }
+  f.device_boot_ms = o.get_double("boot-ms");
+  if (f.device_boot_ms < 0 || f.device_boot_ms > 60'000) throw cli::UsageError("hilbench firmware: --boot-ms: expected 0..60000");
+  const long long seed = o.get_integer("seed");
+  if (seed < 0) throw cli::UsageError("hilbench firmware: --seed must be >= 0");
+  f.seed = static_cast<std::uint64_t>(seed);
+  if (auto v = o.find("record")) f.record = *v;
+  if (f.role == FirmwareRole::controller && f.clock == FirmwareClock::lockstep && !f.in_process) {
+    // The controller's own millis() schedule is the clock of that loop; lockstep needs the device's
+    // reply times in simulated time, which a pty to another process does not carry: the device must be
+    // in this process, on simavr's clock.
+    throw cli::UsageError("hilbench firmware: --role controller with --clock lockstep needs --in-process (a device on another tty has its own clock)");
   }
   f.ts_s = o.get_double("ts");
   if (!(f.ts_s > 0)) throw cli::UsageError("hilbench firmware: --ts must be > 0 seconds");
@@ -73,14 +88,16 @@ const bool registered = cli::CommandRegistry::instance().add({
     .name = "firmware",
     .summary = "run unmodified AVR firmware (.elf/.hex) in simavr, wired to the plant",
     .synopsis = "--elf FILE|--hex FILE [--mcu atmega328p] [--freq 16000000] [--role device|controller]\n"
-                "       [--plant NAME] [--link PATH | --attach TTY] [--clock real|lockstep] [--ts S] [--pot PCT]",
+                "       [--plant NAME] [--link PATH | --attach TTY | --in-process] [--clock real|lockstep] [--ts S] [--pot PCT]",
     .description =
         "Runs the image in simavr with UART0 bridged to a new pty (--link) or an existing tty (--attach).\n"
         "Role device: the firmware is the board's MCU; an AS5600 answers on the TWI bus at 0x36, D5's\n"
         "Timer0 PWM drives the plant's motor, A3 reads the potentiometer, and a host opening the pty resets\n"
         "the AVR as the Uno's DTR line does. Role controller: the firmware plays the host; point --attach at\n"
-        "a running `hilbench serve` link. simavr's cycle counter is the clock: paced to the wall (real) or\n"
-        "as fast as possible (lockstep: host byte group k starts k*ts after the firmware's first UART byte).\n"
+        "a running `hilbench serve` link, or give --in-process: the emulated device (--plant) then runs in\n"
+        "this process on simavr's clock, which also allows --clock lockstep (both boards as fast as simavr).\n"
+        "simavr's cycle counter is the clock: paced to the wall (real) or as fast as possible (lockstep:\n"
+        "host byte group k starts k*ts after the firmware's first UART byte).\n"
         "Prints 'ready <link> -> <slave> (...)', and 'stopped {json}' at SIGINT/SIGTERM. A firmware that\n"
         "sends nothing within --uart-timeout simulated seconds of reset is an error (exit 1).",
     .options = {{"elf", "FILE", "AVR ELF image (as avr-gcc links it)", ""},
@@ -88,7 +105,7 @@ const bool registered = cli::CommandRegistry::instance().add({
                 {"mcu", "NAME", "simavr MCU name", "atmega328p"},
                 {"freq", "HZ", "CPU clock", "16000000"},
                 {"role", "ROLE", "device (the board's MCU) or controller (plays the host)", "device"},
-                {"plant", "NAME", "plant preset or JSON (role device)", "aeroshield"},
+                {"plant", "NAME", "plant preset or JSON (role device, or the in-process device)", "aeroshield"},
                 {"link", "PATH", "symlink to the new pty's slave (default ./<plant>.tty, ./controller.tty)", ""},
                 {"attach", "TTY", "use an existing serial device (e.g. a `hilbench serve` link) instead of a pty", ""},
                 {"clock", "MODE", "real or lockstep", "real"},
@@ -98,7 +115,11 @@ const bool registered = cli::CommandRegistry::instance().add({
                 {"uart-timeout", "S", "watchdog: simulated seconds from reset to the first UART byte", "10"},
                 {"pot", "PCT", "potentiometer knob 0..100 % (default: the protocol file's)", ""},
                 {"stop-after", "S", "stop after this many simulated seconds", ""},
-                {"no-reset-on-open", "", "a host opening the pty does not reset the AVR", ""}},
+                {"no-reset-on-open", "", "a host opening the pty does not reset the AVR", ""},
+                {"in-process", "", "role controller: the emulated device in this process, on simavr's clock (no tty)", ""},
+                {"boot-ms", "MS", "the in-process device's boot, as serve --boot-ms", "2000"},
+                {"seed", "N", "the in-process device's random draws, as serve --seed", "1"},
+                {"record", "FILE.csv", "the in-process device's packet record, as serve --record", ""}},
     .run = run_firmware_command,
 });
 

@@ -15,6 +15,7 @@ add_library(hilbench_firmware OBJECT
   as5600_twi_slave.cpp
   avr_twi_master.cpp
   uart_bridge.cpp
+  inprocess_device.cpp
   uart_frame_timing.cpp
   aeroshield_board.cpp
   firmware_runner.cpp

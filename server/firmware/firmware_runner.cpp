@@ -19,6 +19,7 @@
 #include <boost/asio/signal_set.hpp>
 
 #include "aeroshield_board.hpp"
+#include "inprocess_device.hpp"
 #include "avr_machine.hpp"
 #include "plant/config_error.hpp"
 #include "plant/plant_definition.hpp"
@@ -75,9 +76,15 @@ class HostEvents {
 
 class Simulation {
  public:
-  Simulation(const FirmwareRunOptions& options, const AvrImage& image, SerialTransport& transport)
+  // `transport`: the firmware's UART0 on a pty or tty; null with an in-process device (role controller).
+  Simulation(const FirmwareRunOptions& options, const AvrImage& image, SerialTransport* transport)
       : options_(options), transport_(transport), machine_(image, options.mcu, options.frequency_hz), uart_(machine_.avr()) {
     uart_.set_clock([this] { return machine_.now_ns(); });
+    if (options.in_process) {
+      device_ = std::make_unique<InProcessDevice>(
+          InProcessDeviceOptions{options.plant, options.seed, options.device_boot_ms, options.record});
+      device_->power_on(machine_.now_ns());
+    }
     if (options.role == FirmwareRole::device) {
       PlantDefinition plant = load_plant(options.plant);
       const ProtocolSpec protocol = load_protocol(plant.protocol.empty() ? plant.name : plant.protocol);
@@ -98,7 +105,8 @@ class Simulation {
     while (!stop.load()) {
       std::int64_t now = machine_.now_ns();
       if (now >= stop_at) break;
-      std::int64_t horizon = options_.clock == FirmwareClock::real ? wall_horizon(now) : lockstep_horizon();
+      // Lockstep with the device in process: both boards run on simavr's clock, freely.
+      std::int64_t horizon = options_.clock == FirmwareClock::real ? wall_horizon(now) : device_ ? kNever : lockstep_horizon();
       if (awaiting_host_) horizon = now;
       horizon = std::min({horizon, stop_at, now + kChunkNs});
       const std::int64_t due = uart_.feed(now);
@@ -110,6 +118,7 @@ class Simulation {
       if (horizon > now) {
         run_to(horizon);
         flush_tx();
+        pump_device();
         handle(events_.take(0, stop));
         continue;
       }
@@ -142,6 +151,7 @@ class Simulation {
       j["exchange_us_min"] = exchange_us_min_;
       j["exchange_us_max"] = exchange_us_max_;
     }
+    if (device_) j["device"] = device_->stats();
     if (board_) {
       const auto& r = board_->angle_read_timing();
       j["i2c_reads"] = r.count;
@@ -159,7 +169,7 @@ class Simulation {
 
  private:
   [[nodiscard]] bool resets_on_open() const {
-    return options_.role == FirmwareRole::device && options_.reset_on_open && transport_.sees_open();
+    return options_.role == FirmwareRole::device && options_.reset_on_open && transport_ != nullptr && transport_->sees_open();
   }
 
   // In lockstep a device that resets on open waits for the host before running at all, so a run does
@@ -259,10 +269,45 @@ class Simulation {
     if (tx.empty()) return;
     last_tx_ns_ = tx.back().t_ns;
     if (origin_ < 0) origin_ = tx.front().t_ns;
+    if (device_) {
+      send_to_device(tx);
+      return;
+    }
     std::vector<std::uint8_t> bytes(tx.size());
     std::transform(tx.begin(), tx.end(), bytes.begin(), [](const TimedByte& b) { return b.value; });
-    const std::size_t written = transport_.write(bytes);
+    const std::size_t written = transport_->write(bytes);
     tx_refused_ += bytes.size() - written;
+  }
+
+  // The firmware's bytes to the in-process device, in bursts: a byte that starts within about one frame
+  // of the previous one continues its burst (the device's receiver times a burst's bytes back to back,
+  // as it does a host's write), a later one starts the next.
+  void send_to_device(const std::vector<TimedByte>& tx) {
+    const double baud = uart_.baud();
+    const auto frame_ns = static_cast<std::int64_t>(10.0 / baud * 1e9);
+    std::vector<std::uint8_t> burst;
+    std::int64_t burst_start = 0, previous = 0;
+    for (const TimedByte& b : tx) {
+      if (!burst.empty() && b.t_ns - previous > frame_ns + frame_ns / 2) {
+        device_->receive(burst, burst_start, baud);
+        burst.clear();
+      }
+      if (burst.empty()) burst_start = b.t_ns;
+      burst.push_back(b.value);
+      previous = b.t_ns;
+    }
+    if (!burst.empty()) device_->receive(burst, burst_start, baud);
+  }
+
+  // The in-process device runs up to the firmware's present; its bytes reach the firmware's receiver
+  // when each is complete on the wire (UartBridge::feed delivers them then).
+  void pump_device() {
+    if (!device_) return;
+    const std::vector<TimedByte> bytes = device_->advance(machine_.now_ns());
+    // Bytes before the firmware's Serial.begin meet a receiver that is off (simavr drops them, as the chip
+    // does); once it listens, it must listen at the device's speed.
+    if (!bytes.empty() && uart_.receiver_enabled()) device_->check_line(uart_.baud());
+    for (const TimedByte& b : bytes) uart_.push_rx(b.value, b.t_ns);
   }
 
   void handle(std::deque<HostEvent> events) {
@@ -310,11 +355,12 @@ class Simulation {
   }
 
   const FirmwareRunOptions& options_;
-  SerialTransport& transport_;
+  SerialTransport* transport_;
   AvrMachine machine_;
   UartBridge uart_;
   std::unique_ptr<PlantSimulator> plant_;
   std::unique_ptr<AeroShieldBoard> board_;
+  std::unique_ptr<InProcessDevice> device_;
   HostEvents events_;
 
   std::int64_t epoch_ = 0;    // real clock: wall time at simulated time 0 (moves when the clock slips)
@@ -349,20 +395,24 @@ std::string describe_clock(const FirmwareRunOptions& o) {
 int run_firmware(const FirmwareRunOptions& options) {
   const AvrImage image = load_avr_image(options.image, options.elf);
   boost::asio::io_context io;
-  std::unique_ptr<SerialTransport> transport =
-      options.attach.empty() ? make_pty_transport(io, options.link, options.baud) : make_tty_transport(io, options.attach, options.baud);
-  Simulation sim(options, image, *transport);
+  std::unique_ptr<SerialTransport> transport;
+  if (!options.in_process) {
+    transport = options.attach.empty() ? make_pty_transport(io, options.link, options.baud) : make_tty_transport(io, options.attach, options.baud);
+  }
+  Simulation sim(options, image, transport.get());
 
   std::atomic<bool> stop{false};
-  transport->start({[&](std::int64_t t) { sim.events().push({HostEvent::Kind::opened, t, {}}); },
-                    [&](std::int64_t t) { sim.events().push({HostEvent::Kind::closed, t, {}}); },
-                    [&](std::span<const std::uint8_t> bytes, std::int64_t t) {
-                      sim.events().push({HostEvent::Kind::bytes, t, {bytes.begin(), bytes.end()}});
-                    }});
+  if (transport) {
+    transport->start({[&](std::int64_t t) { sim.events().push({HostEvent::Kind::opened, t, {}}); },
+                      [&](std::int64_t t) { sim.events().push({HostEvent::Kind::closed, t, {}}); },
+                      [&](std::span<const std::uint8_t> bytes, std::int64_t t) {
+                        sim.events().push({HostEvent::Kind::bytes, t, {bytes.begin(), bytes.end()}});
+                      }});
+  }
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
 
-  std::cout << "ready " << transport->describe() << " (firmware " << options.image.filename().string() << ", " << options.mcu << " "
+  std::cout << "ready " << (transport ? transport->describe() : "in-process " + options.plant + " device") << " (firmware " << options.image.filename().string() << ", " << options.mcu << " "
             << options.frequency_hz / 1e6 << " MHz, role " << (options.role == FirmwareRole::device ? "device" : "controller")
             << (options.role == FirmwareRole::device ? ", plant " + options.plant : std::string()) << ", " << describe_clock(options)
             << ")" << std::endl;
@@ -380,7 +430,7 @@ int run_firmware(const FirmwareRunOptions& options) {
   stop = true;
   sim.events().wake();
   worker.join();
-  transport->stop();
+  if (transport) transport->stop();
   std::cout << "stopped " << sim.stats().dump() << std::endl;
   if (!failure.empty()) throw std::runtime_error(failure);
   return 0;

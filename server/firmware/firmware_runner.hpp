@@ -38,6 +38,11 @@ struct FirmwareRunOptions {
   std::optional<double> potentiometer_percent;  // device role; default: the protocol file's
   std::optional<double> stop_after_s;           // stop after this much simulated time (benchmarks)
   bool reset_on_open = true;     // device role on a pty: a host opening the port resets the AVR (DTR)
+  // Role controller: the emulated device in this process on simavr's clock (no tty; lockstep allowed).
+  bool in_process = false;
+  double device_boot_ms = 2000.0;  // its boot, as `serve --boot-ms`
+  std::uint64_t seed = 1;          // its random draws, as `serve --seed`
+  std::filesystem::path record;    // its packet record, as `serve --record`
 };
 
 // Runs until SIGINT/SIGTERM (or stop_after_s): prints the ready line, then the stopped line. Throws

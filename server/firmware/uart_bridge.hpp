@@ -39,6 +39,8 @@ class UartBridge {
   // After the reset line: simavr restores the UART's defaults (console echo on, FIFO empty).
   void after_reset();
 
+  [[nodiscard]] double baud() const { return frame_timing_.baud(); }  // the firmware's UART speed now
+  [[nodiscard]] bool receiver_enabled() const { return frame_timing_.receiver_enabled(); }
   [[nodiscard]] std::uint64_t tx_bytes() const { return tx_total_; }
   [[nodiscard]] std::uint64_t rx_bytes() const { return rx_total_; }
   [[nodiscard]] bool transmitted_since_reset() const { return tx_since_reset_; }

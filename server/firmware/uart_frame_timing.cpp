@@ -46,10 +46,15 @@ int UartFrameTiming::frame_bits() const {
   return 1 + data + parity + stop;
 }
 
-void UartFrameTiming::recompute() {
+std::uint64_t UartFrameTiming::cycles_per_bit() const {
   const std::uint32_t ubrr = avr_regbit_get(avr_, uart_->ubrrl) | (static_cast<std::uint32_t>(avr_regbit_get(avr_, uart_->ubrrh)) << 8);
-  const std::uint64_t cycles_per_bit = (ubrr + 1) * (avr_regbit_get(avr_, uart_->u2x) != 0 ? 8u : 16u);
-  uart_->cycles_per_byte = cycles_per_bit * static_cast<std::uint64_t>(frame_bits());
+  return (ubrr + 1) * (avr_regbit_get(avr_, uart_->u2x) != 0 ? 8u : 16u);
 }
+
+bool UartFrameTiming::receiver_enabled() const { return avr_regbit_get(avr_, uart_->rxen) != 0; }
+
+double UartFrameTiming::baud() const { return static_cast<double>(avr_->frequency) / static_cast<double>(cycles_per_bit()); }
+
+void UartFrameTiming::recompute() { uart_->cycles_per_byte = cycles_per_bit() * static_cast<std::uint64_t>(frame_bits()); }
 
 }  // namespace hilbench

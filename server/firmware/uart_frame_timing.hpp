@@ -20,10 +20,14 @@ class UartFrameTiming {
 
   // Bits on the wire per frame as configured now (start, data, parity if enabled, stop).
   [[nodiscard]] int frame_bits() const;
+  // The bit rate UBRRn and U2Xn give at the MCU's clock.
+  [[nodiscard]] double baud() const;
+  [[nodiscard]] bool receiver_enabled() const;  // RXENn
 
  private:
   static void on_write(avr_t* avr, std::uint16_t addr, std::uint8_t v, void* self);
   void recompute();
+  [[nodiscard]] std::uint64_t cycles_per_bit() const;
 
   avr_t* avr_;
   avr_uart_t* uart_;

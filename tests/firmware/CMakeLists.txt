@@ -23,7 +23,10 @@ hilbench_firmware_test(DeviceSketch.BusAndWireTimingMatchTheSeed test_device_ske
 hilbench_firmware_test(DeviceSketch.PidSettlesLikeServe test_device_sketch.py 200
                        DeviceSketch.test_pid_example_settles_in_lockstep_like_serve)
 hilbench_firmware_test(Differential.ServeVsSketchInLockstep test_differential.py 200)
-hilbench_firmware_test(ControllerSketch.ClosesLoopWithServe test_controller_sketch.py 120)
+hilbench_firmware_test(ControllerSketch.ClosesLoopWithServe test_controller_sketch.py 120
+                       ControllerSketch.test_controller_firmware_closes_the_loop_with_serve)
+hilbench_firmware_test(ControllerSketch.ClosesLoopInProcessInLockstep test_controller_sketch.py 240
+                       ControllerSketch.test_controller_firmware_closes_the_loop_with_an_in_process_device_in_lockstep)
 foreach(case missing_file empty_file truncated_elf elf_of_another_machine hex_given_as_elf_and_elf_as_hex
         corrupt_and_truncated_hex wrong_mcu bad_options firmware_that_never_opens_the_uart_trips_the_watchdog
         hex_image_boots_like_the_elf)

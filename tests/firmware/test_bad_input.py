@@ -30,9 +30,9 @@ class BadInput(unittest.TestCase):
             f.write(data)
         return path
 
-    def expect_error(self, args, *fragments, code=2):
+    def expect_error(self, args, *fragments, code=2, link=True):
         clock = [] if "--clock" in args else ["--clock", "lockstep"]
-        result = run_hilbench("firmware", "--link", self.link, *clock, *args, timeout=60)
+        result = run_hilbench("firmware", *(["--link", self.link] if link else []), *clock, *args, timeout=60)
         self.assertEqual(result.returncode, code, result.stdout + result.stderr)
         ours = [line for line in result.stderr.splitlines() if line.startswith("hilbench firmware: ")]
         message = ours[-1] if ours else result.stderr
@@ -82,7 +82,17 @@ class BadInput(unittest.TestCase):
         self.expect_error(["--elf", image("aeroshield_mcu.elf"), "--role", "robot"], "--role: expected device or controller")
         self.expect_error(["--elf", image("aeroshield_mcu.elf"), "--freq", "12"], "--freq: expected 1000..100000000 Hz")
         self.expect_error([], "give the image as --elf FILE or --hex FILE")
-        self.expect_error(["--elf", image("pid_controller.elf"), "--role", "controller"], "--role controller runs with --clock real")
+        self.expect_error(["--elf", image("pid_controller.elf"), "--role", "controller"],
+                          "--role controller with --clock lockstep needs --in-process")
+        self.expect_error(["--elf", image("aeroshield_mcu.elf"), "--in-process"], "--in-process is for --role controller")
+        self.expect_error(["--elf", image("pid_controller.elf"), "--role", "controller", "--in-process"],
+                          "--in-process has no tty: drop --link/--attach")
+        self.expect_error(["--elf", image("pid_controller.elf"), "--role", "controller", "--record", "x.csv"],
+                          "--record sets the in-process device: give --in-process")
+        # A device at another speed than the controller's UART: refused at the first byte, both speeds named.
+        self.expect_error(["--elf", image("pid_controller.elf"), "--role", "controller", "--in-process", "--plant",
+                           "balboa-seed002-firmware", "--bootloader-ms", "0"],
+                          "UART0 runs at 250000 baud, the device (protocol 'balboa-text') at 9600", code=1, link=False)
 
     def test_firmware_that_never_opens_the_uart_trips_the_watchdog(self):
         # Lockstep: the AVR runs from the host's open as fast as simavr can; 2 simulated seconds of Blink

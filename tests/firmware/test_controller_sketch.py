@@ -3,15 +3,19 @@
 --role controller --attach LINK` opens a running `hilbench serve`'s pty (which resets the emulated
 AeroShield, like plugging the boards together), waits for its banner and boot packet, and closes a PID loop
 at 20 ms over the serial line. The device's own record shows the pendulum settling at each reference
-(30 deg, then 50 deg from 6 s), and every command echoed bit for bit."""
+(30 deg, then 50 deg from 6 s), and every command echoed bit for bit. With --in-process the emulated device
+runs in the same process on simavr's clock instead, in lockstep: the same loop, deterministic."""
 import csv
+import io
+import json
 import os
 import struct
+import tempfile
 import time
 import unittest
 
 import firmware_fixture
-from firmware_fixture import Process, image, serve
+from firmware_fixture import Process, image, run_hilbench, serve
 
 TOL_DEG = 2.0
 
@@ -54,6 +58,37 @@ class ControllerSketch(unittest.TestCase):
         self.assertGreaterEqual(len(settled_50), 100, f"trace too short: {len(y)} commands")
         self.assertLess(max(abs(v - 30.0) for v in settled_30), TOL_DEG, "settled at 30 deg 4 s after the start")
         self.assertLess(max(abs(v - 50.0) for v in settled_50), TOL_DEG, "settled at 50 deg 4 s after the step")
+
+    def test_controller_firmware_closes_the_loop_with_an_in_process_device_in_lockstep(self):
+        # --in-process: the emulated AeroShield runs in the same process, on simavr's clock, so lockstep is
+        # allowed and the run is deterministic: the same seed gives the same device record, byte for byte.
+        records = []
+        with tempfile.TemporaryDirectory(prefix="hilbench-fw-inproc-") as d:
+            for run in ("a", "b"):
+                record = os.path.join(d, run + ".csv")
+                result = run_hilbench("firmware", "--elf", image("pid_controller.elf"), "--role", "controller", "--in-process",
+                                      "--clock", "lockstep", "--boot-ms", "800", "--bootloader-ms", "0", "--record", record,
+                                      "--stop-after", "13", timeout=120)
+                self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+                self.assertTrue(result.stdout.startswith("ready in-process aeroshield device"), result.stdout)
+                stopped = json.loads(result.stdout.splitlines()[-1][len("stopped "):])
+                with open(record, newline="") as f:
+                    records.append(f.read())
+        self.assertEqual(records[0], records[1], "lockstep: the same run twice gives the same record")
+        device = stopped["device"]
+        self.assertEqual(device["nonfinite_commands"], 0)
+        self.assertEqual(device["framing_suspect"], 0, "each command arrives as one burst")
+        rows = [r for r in csv.DictReader(io.StringIO(records[0])) if r["boot"] == "0" and r["delivered"] == "1"]
+        # 0.8 s of device boot, then a command every 20 ms of the controller's millis(): 12.2 s of them.
+        self.assertTrue(600 <= len(rows) <= 615, len(rows))
+        t0 = int(rows[0]["time"])
+        t = [(int(r["time"]) - t0) * 1e-6 for r in rows]
+        periods = sorted(b - a for a, b in zip(t, t[1:]))
+        self.assertTrue(0.0195 <= periods[len(periods) // 2] <= 0.0205, "simulated time: the controller's own 20 ms")
+        y = [float(r["output"]) for r in rows]
+        self.assertLess(max(abs(v - 30.0) for v in y[200:295]), TOL_DEG, "settled at 30 deg 4 s after the start")
+        self.assertLess(max(abs(v - 50.0) for v in y[500:600]), TOL_DEG, "settled at 50 deg 4 s after the step")
+
 
 if __name__ == "__main__":
     firmware_fixture.main()
