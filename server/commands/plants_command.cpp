@@ -1,4 +1,5 @@
 // hilbench plants: list presets, or show one preset's parameters with units and meaning.
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 
@@ -32,8 +33,16 @@ int run_plants(const cli::ParsedOptions& options) {
     }
     return 0;
   }
-  for (const auto& preset : list_presets()) {
-    std::cout << std::left << std::setw(20) << preset.name << std::setw(16) << preset.model << preset.description << "\n";
+  // Columns as wide as their longest entry, so a long preset name never runs into its model's.
+  const auto presets = list_presets();
+  std::size_t name_width = 0, model_width = 0;
+  for (const auto& preset : presets) {
+    name_width = std::max(name_width, preset.name.size());
+    model_width = std::max(model_width, preset.model.size());
+  }
+  for (const auto& preset : presets) {
+    std::cout << std::left << std::setw(static_cast<int>(name_width + 2)) << preset.name << std::setw(static_cast<int>(model_width + 2))
+              << preset.model << preset.description << "\n";
   }
   return 0;
 }
