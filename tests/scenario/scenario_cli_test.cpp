@@ -83,6 +83,22 @@ TEST(ScenarioRun, SameSeedGivesAByteIdenticalTraceInLockstep) {
   EXPECT_NE(a, c) << "the jitter is drawn from the seed";
 }
 
+TEST(ScenarioRun, AListeningHostsTraceIsByteIdenticalForTheSameSeed) {
+  // The device runs its own loop and the host only listens (the Balboa sketch's text lines): the host's
+  // sample instants are the clock, so the run is as repeatable as one the host drives.
+  TempDir dir;
+  const auto file = (scenarios() / "balboa-firmware-sketch-falls.json").string();
+  const auto run = [&](const std::string& name, const std::string& seed) {
+    const auto r = run_hilbench({"run", file, "--out", (dir / name).string(), "--seed", seed, "--no-plot"});
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    return read(dir / name / "trace.csv");
+  };
+  const std::string a = run("a", "3"), b = run("b", "3"), c = run("c", "4");
+  EXPECT_GT(a.size(), 10000u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c) << "the IMU noise is drawn from the seed";
+}
+
 struct BadFile {
   const char* what;
   std::string edit_key, edit_value;  // JSON pointer into the base scenario, and the new JSON there
