@@ -107,10 +107,7 @@ void ScenarioRunner::run_external(RunResult& result) {
   }
   ServeOptions o = serve_options();
   o.link = (scratch.path / "host.tty").string();
-  session_ = std::make_unique<ServeSession>(io_, o, nullptr);
-  apply_state(scenario_.boot_state);  // before the MCU boots and zeroes its sensors
-  (void)session_->start();
-  if (scenario_.overrides.contains("params")) (void)session_->control({{"cmd", "set"}, {"params", scenario_.overrides.at("params")}});
+  start_session(o, nullptr);
 
   std::ostringstream ts;
   ts.precision(12);

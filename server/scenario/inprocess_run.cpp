@@ -38,10 +38,7 @@ void encode_command(std::span<const double> u, PacketBuffer& command, double t) 
 void ScenarioRunner::run_in_process(RunResult& result) {
   auto transport = std::make_unique<MemoryTransport>();
   MemoryTransport* line = transport.get();
-  session_ = std::make_unique<ServeSession>(io_, serve_options(), std::move(transport));
-  apply_state(scenario_.boot_state);  // before the MCU boots and zeroes its sensors
-  (void)session_->start();
-  if (scenario_.overrides.contains("params")) (void)session_->control({{"cmd", "set"}, {"params", scenario_.overrides.at("params")}});
+  start_session(serve_options(), std::move(transport));
 
   PacketBuffer telemetry(protocol_.telemetry);
   PacketBuffer command(protocol_.command);

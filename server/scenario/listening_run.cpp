@@ -20,10 +20,7 @@ namespace hilbench::scenario {
 void ScenarioRunner::run_listening(RunResult& result) {
   auto transport = std::make_unique<MemoryTransport>();
   MemoryTransport* host = transport.get();
-  session_ = std::make_unique<ServeSession>(io_, serve_options(), std::move(transport));
-  apply_state(scenario_.boot_state);  // before the MCU boots and calibrates
-  (void)session_->start();
-  if (scenario_.overrides.contains("params")) (void)session_->control({{"cmd", "set"}, {"params", scenario_.overrides.at("params")}});
+  start_session(serve_options(), std::move(transport));
   host->host_open(0);
   const std::int64_t origin = session_->engine().lockstep_time();
   plant_t0_ = session_->plant().time();

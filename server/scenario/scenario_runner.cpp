@@ -57,8 +57,7 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
   }
   // The controller section's own keys.
   const std::string cw = file + ": controller";
-  external_ = scenario_.controller_type == "command";
-  if (external_) host_ = HostKind::external;
+  if (scenario_.controller_type == "command") host_ = HostKind::external;
   if (scenario_.controller_type == "listen") host_ = HostKind::listening;
   const bool commands = !protocol_.command.fields().empty();
   if (!commands && host_ != HostKind::listening) {
@@ -70,7 +69,7 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
       throw ConfigError(cw + ".type: listen is for a device that takes no commands and prints text lines; protocol '" + protocol_.name +
                         "' takes commands: drive it with a controller");
     }
-  } else if (external_) {
+  } else if (host_ == HostKind::external) {
     reject_unknown_keys(scenario_.controller, {"type", "period_s", "argv", "timeout_s"}, cw);
     const auto it = scenario_.controller.find("argv");
     if (it == scenario_.controller.end() || !it->is_array() || it->empty()) throw ConfigError(cw + ".argv: expected a non-empty array of strings");
@@ -139,6 +138,13 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
 }
 
 ScenarioRunner::~ScenarioRunner() = default;
+
+void ScenarioRunner::start_session(ServeOptions options, std::unique_ptr<SerialTransport> transport) {
+  session_ = std::make_unique<ServeSession>(io_, options, std::move(transport));
+  apply_state(scenario_.boot_state);  // before the MCU boots (and zeroes or calibrates its sensors)
+  (void)session_->start();
+  if (scenario_.overrides.contains("params")) (void)session_->control({{"cmd", "set"}, {"params", scenario_.overrides.at("params")}});
+}
 
 ServeOptions ScenarioRunner::serve_options() const {
   ServeOptions o;
@@ -209,7 +215,7 @@ void ScenarioRunner::build_catalog(const nlohmann::json& stats) {
     catalog_.add_counter("telemetry_lines");
     catalog_.add_counter("other_lines");
   } else {
-    catalog_.add_counter(external_ ? "host_exit_code" : "host_bad_replies");
+    catalog_.add_counter(host_ == HostKind::external ? "host_exit_code" : "host_bad_replies");
   }
 }
 
@@ -280,7 +286,7 @@ std::map<std::string, double> ScenarioRunner::counters() {
   if (host_ == HostKind::listening) {
     out["telemetry_lines"] = static_cast<double>(telemetry_lines_);
     out["other_lines"] = static_cast<double>(other_lines_);
-  } else if (external_) {
+  } else if (host_ == HostKind::external) {
     out["host_exit_code"] = host_exit_code_ ? *host_exit_code_ : kNaN;
   } else {
     out["host_bad_replies"] = static_cast<double>(host_bad_replies_);

@@ -67,6 +67,9 @@ class ScenarioRunner {
   void build_catalog(const nlohmann::json& stats);
   void check_signals();
   [[nodiscard]] ServeOptions serve_options() const;
+  // The device session for the run (a null transport: serve's own, from the options), with the boot
+  // state applied before the MCU boots and the parameter overrides after.
+  void start_session(ServeOptions options, std::unique_ptr<SerialTransport> transport);
   // telemetry: the latest good packet (nullptr: none this sample); command: what the host sent (nullptr: nothing yet).
   void record_row(double t, const PacketBuffer* telemetry, const PacketBuffer* command, const TextLine* line = nullptr);
   void fire_events(double t, RunResult& result);
@@ -86,7 +89,6 @@ class ScenarioRunner {
   ProtocolSpec protocol_;
   enum class HostKind { in_process, external, listening };
   HostKind host_ = HostKind::in_process;
-  bool external_ = false;  // host_ == external
   std::vector<std::string> argv_;
   double host_timeout_s_ = 120.0;
 
