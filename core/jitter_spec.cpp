@@ -16,6 +16,14 @@ JitterSpec JitterSpec::fixed(double value_us) {
   return s;
 }
 
+JitterSpec JitterSpec::uniform(double lo_us, double hi_us) {
+  JitterSpec s;
+  s.kind_ = Kind::uniform;
+  s.a_ = lo_us;
+  s.b_ = hi_us;
+  return s;
+}
+
 JitterSpec JitterSpec::parse(const std::string& text, double nominal_us, const std::string& what) {
   std::vector<std::string> parts;
   std::stringstream in(text);

@@ -13,6 +13,7 @@ class JitterSpec {
  public:
   enum class Kind { fixed, uniform, normal };
   static JitterSpec fixed(double value_us);
+  static JitterSpec uniform(double lo_us, double hi_us);
   // Throws ConfigError naming `what` (e.g. "--i2c-jitter") on a malformed spec.
   static JitterSpec parse(const std::string& text, double nominal_us, const std::string& what);
 

@@ -1,7 +1,10 @@
 #pragma once
 // Small text helpers every layer uses in its messages and output: lists of names, hex dumps, numbers
 // written so that they read back exactly, and numbers read strictly.
+#include <concepts>
 #include <cstdint>
+#include <iterator>
+#include <utility>
 #include <optional>
 #include <span>
 #include <string>
@@ -21,6 +24,7 @@ template <typename Range>
   return out;
 }
 template <typename Range, typename Name>
+  requires std::invocable<Name, decltype(*std::begin(std::declval<const Range&>()))>
 [[nodiscard]] std::string join(const Range& items, Name name, std::string_view separator = ", ") {
   std::string out;
   bool first = true;

@@ -16,7 +16,11 @@ PlantDefinition load_plant_file(const fs::path& file, std::string name) {
   const nlohmann::json root = read_json_file(file);
   const std::string where = file.string() + ":";
   if (!root.is_object()) throw ConfigError(where + " expected a JSON object at the top level");
-  reject_unknown_keys(root, {"model", "description", "protocol", "params", "integrator"}, where);
+  if (root.contains("protocol")) {
+    throw ConfigError(key_path(where, "protocol") + ": a plant file names its device now: \"device\": NAME (fixtures/devices/NAME.json "
+                      "holds the protocol and the firmware settings)");
+  }
+  reject_unknown_keys(root, {"model", "description", "device", "params", "integrator"}, where);
 
   PlantDefinition def;
   def.name = std::move(name);
@@ -27,7 +31,7 @@ PlantDefinition load_plant_file(const fs::path& file, std::string name) {
     throw ConfigError(key_path(where, "model") + ": unknown model \"" + model_name + "\" (known: " + PlantModelRegistry::instance().known() + ")");
   }
   if (root.contains("description")) def.description = require_string(root, "description", where);
-  def.protocol = root.contains("protocol") ? require_string(root, "protocol", where) : model_name;
+  def.device = root.contains("device") ? require_string(root, "device", where) : model_name;
   def.model = registered->create();
   def.model->parameters().apply_json(require_key(root, "params", where), key_path(where, "params"), true);
   def.model->parameters_changed();

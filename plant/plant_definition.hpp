@@ -1,7 +1,7 @@
 #pragma once
 // A plant file (fixtures/plants/NAME.json) names a registered model, gives every one of its parameters,
-// and optionally the integrator settings:
-//   { "model": "aeroshield", "description": "...", "params": {...}, "integrator": {...} }
+// names the device it is served as, and optionally the integrator settings:
+//   { "model": "aeroshield", "description": "...", "device": "aeroshield", "params": {...}, "integrator": {...} }
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -16,7 +16,7 @@ struct PlantDefinition {
   std::string name;          // preset name, or the file stem for a path
   std::filesystem::path file;
   std::string description;
-  std::string protocol;      // protocol layout name for `serve` (fixtures/protocols/NAME.json)
+  std::string device;        // the device it is served as (fixtures/devices/NAME.json: protocol and firmware)
   std::unique_ptr<PlantModel> model;
   IntegratorSettings integrator;
 };

@@ -23,9 +23,12 @@ add_library(hilbench_server OBJECT
   mcu/uart_lines.cpp
   mcu/uart_baud_mismatch.cpp
   mcu/mcu_engine.cpp
-  mcu/firmware_registry.cpp
-  mcu/firmware_config.cpp
   mcu/packet_recorder.cpp
+  device/device_options.cpp
+  device/device_spec.cpp
+  device/device.cpp
+  emulated/command_reply_firmware.cpp
+  emulated/aeroshield_hardware.cpp
   emulated/pwm_conversion.cpp
   emulated/aeroshield_firmware.cpp
   emulated/encoder_motor_firmware.cpp
@@ -39,6 +42,10 @@ add_library(hilbench_server OBJECT
   transport/tty_transport.cpp
   transport/tcp_transport.cpp
   transport/memory_transport.cpp
+  serve/bench_clock.cpp
+  serve/host_line.cpp
+  serve/wire_faults.cpp
+  serve/control_commands.cpp
   serve/serve_session.cpp
   control/control_dispatch.cpp
   control/control_server.cpp

@@ -20,19 +20,18 @@ ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
   if (auto v = o.find("tcp")) s.tcp = *v;
   const int transports = (o.has("link") ? 1 : 0) + (o.has("attach") ? 1 : 0) + (o.has("tcp") ? 1 : 0);
   if (transports > 1) throw cli::UsageError("hilbench serve: --link, --attach and --tcp are alternatives; give one");
+  DeviceOptions& d = s.device;
   const std::string baud = o.has("baud") ? o.get("baud") : "";
-  if (baud.empty()) {
-    s.baud = 0;  // the protocol file's
-  } else if (baud == "auto") {
-    s.baud_auto = true;
-  } else {
+  if (baud == "auto") {
+    d.baud_auto = true;
+  } else if (!baud.empty()) {
     const long long b = o.get_integer("baud");
     if (b < 300 || b > 4'000'000) throw cli::UsageError("hilbench serve: --baud: expected 300..4000000 or auto, got " + baud);
-    s.baud = static_cast<long>(b);
+    d.baud = static_cast<long>(b);
   }
-  s.boot_ms = o.get_double("boot-ms");
-  if (s.boot_ms < 0) throw cli::UsageError("hilbench serve: --boot-ms must be >= 0");
-  s.reset_on_open = !o.has("no-reset-on-open");
+  d.boot_ms = o.get_double("boot-ms");
+  if (d.boot_ms < 0) throw cli::UsageError("hilbench serve: --boot-ms must be >= 0");
+  if (o.has("no-reset-on-open")) d.reset_on_open = false;
   const std::string clock = o.get("clock");
   if (clock == "real") {
     s.clock = ClockMode::real;
@@ -45,23 +44,27 @@ ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
   if (!(s.ts_s > 0)) throw cli::UsageError("hilbench serve: --ts must be > 0 seconds");
   const long long seed = o.get_integer("seed");
   if (seed < 0) throw cli::UsageError("hilbench serve: --seed must be >= 0");
-  s.seed = static_cast<std::uint64_t>(seed);
+  d.seed = static_cast<std::uint64_t>(seed);
   const long long micros = o.get_integer("micros-start");
   if (micros < 0 || micros > 0xFFFFFFFFLL) throw cli::UsageError("hilbench serve: --micros-start: expected 0..4294967295");
-  s.micros_start_us = static_cast<std::uint32_t>(micros);
+  d.micros_start_us = static_cast<std::uint32_t>(micros);
   if (auto v = o.find("record")) s.record = *v;
-  if (auto v = o.find("i2c-us")) s.i2c_us = *v;
-  if (auto v = o.find("i2c-jitter")) s.i2c_jitter = *v;
-  if (auto v = o.find("loop-jitter")) s.loop_jitter = *v;
-  if (auto v = o.find("pwm")) s.pwm_mode = *v;
-  if (auto v = o.find("integrator")) s.integrator_override = {{"method", *v}};  // validated when the plant loads
+  // Values the device file owns: set only when given, so that the file's stay in effect otherwise.
+  if (o.has("i2c-us")) {
+    d.i2c_read_us = o.get_double("i2c-us");
+    if (!(*d.i2c_read_us >= 0)) throw cli::UsageError("hilbench serve: --i2c-us: expected a number of microseconds >= 0");
+  }
+  if (o.has("i2c-jitter")) d.i2c_jitter = o.get("i2c-jitter");
+  if (o.has("loop-jitter")) d.loop_jitter = o.get("loop-jitter");
+  if (o.has("pwm")) d.pwm = o.get("pwm");
+  if (auto v = o.find("integrator")) d.integrator = {{"method", *v}};  // validated when the plant loads
   s.realtime = !o.has("no-realtime");
   if (auto v = o.find("control")) s.control = *v;
   if (auto v = o.find("control-token")) s.control_token = *v;
   if (auto v = o.find("http")) s.http = *v;
   s.http_rate_hz = o.get_double("http-rate");
   if (!(s.http_rate_hz >= 1 && s.http_rate_hz <= 1000)) throw cli::UsageError("hilbench serve: --http-rate: expected 1..1000 frames per second");
-  s.faults = o.all("fault");
+  d.faults = o.all("fault");
   return s;
 }
 
@@ -78,6 +81,9 @@ int run_serve(const cli::ParsedOptions& options) {
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
   std::cout << session.start() << std::endl;  // flushed: scripts wait for this line
+  // The effective device settings and where each came from (flag, device or protocol file, built-in) on
+  // the line after, so that scripts reading the ready line see it unchanged.
+  std::cout << "settings " << session.device().settings_text() << std::endl;
   io.run();
   session.stop();  // after run() has returned: it finishes pending record rows on this io_context
   // One machine-readable line of final counters; the record (if any) is complete at this point.
@@ -113,10 +119,10 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"seed", "N", "seed of every random draw (jitter, faults)", "1"},
                 {"micros-start", "US", "micros() at the start of setup() (test the 32-bit wrap)", "0"},
                 {"record", "FILE.csv", "one row per packet sent", ""},
-                {"i2c-us", "US", "AS5600 read duration", "546.3"},
-                {"i2c-jitter", "SPEC", "distribution of the I2C read duration", "fixed"},
-                {"loop-jitter", "SPEC", "delay from a command's last byte to the loop noticing it", "uniform:0:8"},
-                {"pwm", "MODE", "percent -> PWM: saturate (seed text) or avr (published sketch wrap-around)", "saturate"},
+                {"i2c-us", "US", "AS5600 read duration (default: the device file's timing.i2c_read_us, 546.3 for the AeroShield)", ""},
+                {"i2c-jitter", "SPEC", "distribution of the I2C read duration (default: fixed)", ""},
+                {"loop-jitter", "SPEC", "delay from a command's last byte to the loop noticing it (default: uniform over the device file's uart.loop_period_us)", ""},
+                {"pwm", "MODE", "percent -> PWM: saturate (seed text) or avr (published sketch wrap-around) (default: the device file's actuator.pwm)", ""},
                 {"control", "HOST:PORT", "JSON control channel (127.0.0.1:0 picks a free port; the ready line names it)", ""},
                 {"control-token", "TOKEN", "required in every control request; needed to bind beyond loopback", ""},
                 {"http", "HOST:PORT", "live web dashboard (127.0.0.1:0 picks a free port; beyond loopback needs --control-token)", ""},

@@ -4,6 +4,7 @@
 // reads the file (unknown sections and keys refused, each value checked, "FILE: timing.i2c_read_us:
 // expected a number in [0, 1e+09], got -3"), documents the firmware (`hilbench devices --show NAME`), and
 // gives the defaults: they are the struct's own initialisers, so no key is spelled twice.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -17,6 +18,9 @@
 #include "core/text.hpp"
 
 namespace hilbench {
+
+// The upper bound of a duration or size that has no natural one (a key's range is still checked).
+inline constexpr double kConfigMax = 1e9;
 
 // One key as documentation (the same for every config type).
 struct ConfigKeyDoc {
@@ -38,7 +42,7 @@ struct ConfigKey {
   double min = -INFINITY, max = INFINITY;  // numbers and integers
   const char* unit = "";
   const char* meaning = "";
-  std::vector<std::string> choices = {};   // strings: the allowed values (empty: any)
+  const char* choices = "";                // strings: the allowed values, "a|b|c" ("": any)
 };
 
 template <typename Config>
@@ -64,7 +68,7 @@ class ConfigTable {
     for (const auto& section : sections()) top.push_back(section);
     reject_unknown_keys(object, top, where);
     for (const auto& section : sections()) {
-      if (section.empty()) continue;
+      if (!is_section(section)) continue;  // a top-level key
       if (object.contains(section)) {
         require_object(object.at(section), key_path(where, section));
         reject_unknown_keys(object.at(section), keys_of(section), key_path(where, section));
@@ -82,7 +86,7 @@ class ConfigTable {
   }
 
   [[nodiscard]] std::vector<ConfigKeyDoc> docs() const {
-    const Config defaults;
+    static const Config defaults{};  // (static: GCC 12 misreads an automatic one as uninitialised in the unused visit branches)
     std::vector<ConfigKeyDoc> out;
     for (const auto& k : keys_) out.push_back(doc(k, defaults));
     for (const auto& k : custom_) out.push_back(k.doc);
@@ -104,6 +108,15 @@ class ConfigTable {
     for (const auto& k : custom_) add(k.section, k.key);
     return out;
   }
+  [[nodiscard]] bool is_section(const std::string& name) const {
+    for (const auto& k : keys_) {
+      if (name == k.section) return true;
+    }
+    for (const auto& k : custom_) {
+      if (name == k.section) return true;
+    }
+    return false;
+  }
   [[nodiscard]] std::vector<std::string> keys_of(const std::string& section) const {
     std::vector<std::string> out;
     for (const auto& k : keys_) {
@@ -124,6 +137,20 @@ class ConfigTable {
     const auto it = parent->find(key);
     return it == parent->end() ? nullptr : &*it;
   }
+  static std::vector<std::string> split_choices(const char* choices) {
+    std::vector<std::string> out;
+    std::string current;
+    for (const char* p = choices; *p != 0; ++p) {
+      if (*p == '|') {
+        out.push_back(current);
+        current.clear();
+      } else {
+        current += *p;
+      }
+    }
+    if (!current.empty()) out.push_back(current);
+    return out;
+  }
   static std::string path(const std::string& where, const char* section, const char* key) {
     return *section != 0 ? key_path(key_path(where, section), key) : key_path(where, key);
   }
@@ -141,10 +168,9 @@ class ConfigTable {
             c.*member = require_boolean(value, where);
           } else {
             const std::string s = require_string_value(value, where);
-            if (!k.choices.empty()) {
-              bool allowed = false;
-              for (const auto& choice : k.choices) allowed = allowed || choice == s;
-              if (!allowed) fail_at(where, "expected one of " + join(k.choices) + ", got \"" + s + "\"");
+            const std::vector<std::string> choices = split_choices(k.choices);
+            if (!choices.empty() && std::find(choices.begin(), choices.end(), s) == choices.end()) {
+              fail_at(where, "expected one of " + join(choices) + ", got \"" + s + "\"");
             }
             c.*member = s;
           }
@@ -169,7 +195,7 @@ class ConfigTable {
           } else {
             d.type = "string";
             d.fallback = defaults.*member;
-            if (!k.choices.empty()) d.range = join(k.choices, " | ");
+            d.range = join(split_choices(k.choices), " | ");
           }
         },
         k.field);

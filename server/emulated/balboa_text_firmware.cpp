@@ -19,7 +19,8 @@
 #include "control_math/balboa_rocky_controller.hpp"
 #include "core/config_error.hpp"
 #include "core/json_reader.hpp"
-#include "mcu/firmware_config.hpp"
+#include "device/config_table.hpp"
+#include "device/firmware_kind.hpp"
 #include "protocol/packet_layout.hpp"
 #include "protocol/text_line_layout.hpp"
 
@@ -34,42 +35,54 @@ using controllers::RockySensors;
 // millis() = floor(n · 128/125).
 std::uint32_t millis_after_overflows(std::uint64_t n) { return static_cast<std::uint32_t>(n * 128 / 125); }
 
+struct BalboaTextConfig : FirmwareConfig {
+  double imu_read_us = 560.0, control_us = 450.0, print_us = 600.0, loop_pass_us = 30.0;
+  double bootloader_ms = 0.0, settle_ms = 1000.0;
+  int calibration_samples = 100;
+  std::string gyro_step = "measured";  // measured: integrate over the measured delta_ms; fixed: over update_ms
+  bool integer_rate = false;           // upstream's truncated integer deg/s rate
+  int update_ms = 10;
+  int print_interval_ms = 103;
+  std::string armed_line = "Starting";
+  bool resets_on_host_open = false;    // a native-USB 32U4: opening the port does not reset it
+};
+
+
+const ConfigTable<BalboaTextConfig> kBalboaTextTable{{
+    {"timing", "imu_read_us", &BalboaTextConfig::imu_read_us, 0, kConfigMax, "us", "imu.read() over I2C (sampled in its middle)"},
+    {"timing", "control_us", &BalboaTextConfig::control_us, 0, kConfigMax, "us", "the balancing law's maths"},
+    {"timing", "print_us", &BalboaTextConfig::print_us, 0, kConfigMax, "us", "formatting the telemetry line"},
+    {"timing", "loop_pass_us", &BalboaTextConfig::loop_pass_us, 0, kConfigMax, "us", "one idle pass of loop() (the poll delay after a Timer0 overflow)"},
+    {"boot", "bootloader_ms", &BalboaTextConfig::bootloader_ms, 0, kConfigMax, "ms", "reset -> setup()"},
+    {"boot", "settle_ms", &BalboaTextConfig::settle_ms, 0, kConfigMax, "ms", "balanceSetup()'s delay before the gyro calibration"},
+    {"boot", "calibration_samples", &BalboaTextConfig::calibration_samples, 1, 10000, "", "gyro y reads averaged for its zero, 1 ms apart"},
+    {"gyro", "step", &BalboaTextConfig::gyro_step, -INFINITY, INFINITY, "", "the integration step: measured delta_ms or the fixed update_ms", "measured|fixed"},
+    {"gyro", "integer_rate", &BalboaTextConfig::integer_rate, -INFINITY, INFINITY, "", "truncate the rate to integer deg/s first, as upstream does"},
+    {"", "update_ms", &BalboaTextConfig::update_ms, 1, 60000, "ms", "the timed block runs when millis() - prev_time > update_ms"},
+    {"", "print_interval_ms", &BalboaTextConfig::print_interval_ms, 0, 60000, "ms", "a line is printed when millis() - prev_print_time > this"},
+    {"", "armed_line", &BalboaTextConfig::armed_line, -INFINITY, INFINITY, "", "printed when the controller arms"},
+    {"", "resets_on_host_open", &BalboaTextConfig::resets_on_host_open, -INFINITY, INFINITY, "", "whether a host opening the port resets the MCU"},
+}};
+
 class BalboaTextFirmware final : public DeviceFirmware {
  public:
-  BalboaTextFirmware(const ProtocolSpec& protocol, const FirmwareOptions& options) : line_(require_line(protocol)) {
-    (void)options;
-    const FirmwareConfig config(protocol, {"timing", "boot", "gyro", "update_ms", "print_interval_ms", "armed_line", "resets_on_host_open"});
-    const std::string where = config.where();
-    const nlohmann::json& fw = config.root();
+  BalboaTextFirmware(const BalboaTextConfig& config, const FirmwareSetup& setup)
+      : line_(require_line(setup.protocol)),
+        imu_read_us_(config.imu_read_us),
+        control_us_(config.control_us),
+        print_us_(config.print_us),
+        loop_pass_us_(config.loop_pass_us),
+        bootloader_ms_(config.bootloader_ms),
+        settle_ms_(config.settle_ms),
+        calibration_samples_(config.calibration_samples),
+        measured_step_(config.gyro_step == "measured"),
+        integer_rate_(config.integer_rate),
+        resets_on_open_(config.resets_on_host_open),
+        update_ms_(static_cast<std::uint32_t>(config.update_ms)),
+        print_interval_ms_(static_cast<std::uint32_t>(config.print_interval_ms)),
+        armed_line_(config.armed_line) {
+    const ProtocolSpec& protocol = setup.protocol;
     if (protocol.command.size() != 0) throw ConfigError(protocol.file.string() + ": command: the report's sketch reads no serial input; use \"command\": null");
-    constexpr double big = 1e9;
-    (void)config.section("timing", {"imu_read_us", "control_us", "print_us", "loop_pass_us"});
-    const auto timing = [&](const char* key, double fallback) { return config.number("timing", key, fallback, 0, big); };
-    imu_read_us_ = timing("imu_read_us", imu_read_us_);
-    control_us_ = timing("control_us", control_us_);
-    print_us_ = timing("print_us", print_us_);
-    loop_pass_us_ = timing("loop_pass_us", loop_pass_us_);
-    (void)config.section("boot", {"bootloader_ms", "settle_ms", "calibration_samples"});
-    bootloader_ms_ = config.number("boot", "bootloader_ms", bootloader_ms_, 0, big);
-    settle_ms_ = config.number("boot", "settle_ms", settle_ms_, 0, big);
-    calibration_samples_ = static_cast<int>(config.number("boot", "calibration_samples", calibration_samples_, 1, 10000));
-    const auto& gyro = config.section("gyro", {"step", "integer_rate"});
-    if (gyro.contains("step")) {
-      const std::string step = require_string(gyro, "step", where + ".gyro");
-      if (step != "measured" && step != "fixed") throw ConfigError(where + ".gyro.step: expected \"measured\" or \"fixed\", got \"" + step + "\"");
-      measured_step_ = step == "measured";
-    }
-    if (gyro.contains("integer_rate")) {
-      if (!gyro.at("integer_rate").is_boolean()) throw ConfigError(where + ".gyro.integer_rate: expected true or false");
-      integer_rate_ = gyro.at("integer_rate").get<bool>();
-    }
-    update_ms_ = static_cast<std::uint32_t>(number_or(fw, "update_ms", update_ms_, 1, 60000, where));
-    print_interval_ms_ = static_cast<std::uint32_t>(number_or(fw, "print_interval_ms", print_interval_ms_, 0, 60000, where));
-    if (fw.contains("armed_line")) armed_line_ = require_string(fw, "armed_line", where);
-    if (fw.contains("resets_on_host_open")) {
-      if (!fw.at("resets_on_host_open").is_boolean()) throw ConfigError(where + ".resets_on_host_open: expected true or false");
-      resets_on_open_ = fw.at("resets_on_host_open").get<bool>();
-    }
     // The line's fields are sketch variables by name: the layout decides order, decimals and which.
     const auto& fields = line_.layout().fields();
     for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -265,12 +278,12 @@ class BalboaTextFirmware final : public DeviceFirmware {
   }
 
   TextLine line_;
-  double imu_read_us_ = 560.0, control_us_ = 450.0, print_us_ = 600.0, loop_pass_us_ = 30.0;
-  double bootloader_ms_ = 0.0, settle_ms_ = 1000.0;
-  int calibration_samples_ = 100;
-  bool measured_step_ = true, integer_rate_ = false, resets_on_open_ = false;
-  std::uint32_t update_ms_ = 10, print_interval_ms_ = 103;
-  std::string armed_line_ = "Starting";
+  double imu_read_us_, control_us_, print_us_, loop_pass_us_;
+  double bootloader_ms_, settle_ms_;
+  int calibration_samples_;
+  bool measured_step_, integer_rate_, resets_on_open_;
+  std::uint32_t update_ms_, print_interval_ms_;
+  std::string armed_line_;
   std::vector<Var> printed_;
 
   BalboaSensors sensors_;
@@ -285,9 +298,16 @@ class BalboaTextFirmware final : public DeviceFirmware {
   std::uint64_t updates_ = 0, lines_ = 0, arms_ = 0, trips_ = 0;
 };
 
-HILBENCH_REGISTRATION = register_firmware("balboa_text", [](const ProtocolSpec& protocol, const FirmwareOptions& options) {
-  return std::make_unique<BalboaTextFirmware>(protocol, options);
-});
+HILBENCH_REGISTRATION = FirmwareRegistry::instance().add(firmware_kind<BalboaTextConfig>({
+    .name = "balboa_text",
+    .summary = "the Balboa report's own sketch: no commands, the balancing law on board, a text line every > 103 ms",
+    .table = kBalboaTextTable,
+    .takes_commands = false,
+    .resets_on_host_open = [](const BalboaTextConfig& c) { return c.resets_on_host_open; },
+    .create = [](const BalboaTextConfig& config, const FirmwareSetup& setup) -> std::unique_ptr<DeviceFirmware> {
+      return std::make_unique<BalboaTextFirmware>(config, setup);
+    },
+}));
 
 }  // namespace
 

@@ -6,10 +6,10 @@
 
 namespace hilbench {
 
-PwmMode parse_pwm_mode(const std::string& text) {
-  if (text.empty() || text == "saturate") return PwmMode::saturate;
+PwmMode parse_pwm_mode(const std::string& text, const std::string& where) {
+  if (text == "saturate") return PwmMode::saturate;
   if (text == "avr") return PwmMode::avr;
-  throw ConfigError("--pwm: expected saturate or avr, got '" + text + "'");
+  throw ConfigError(where + ": expected saturate or avr, got '" + text + "'");
 }
 
 std::uint8_t percent_to_pwm(float percent, PwmMode mode) {

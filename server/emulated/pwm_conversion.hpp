@@ -10,7 +10,8 @@ namespace hilbench {
 
 enum class PwmMode { saturate, avr };
 
-[[nodiscard]] PwmMode parse_pwm_mode(const std::string& text);
+// "saturate" or "avr"; ConfigError "WHERE: expected saturate or avr, got ..." otherwise.
+[[nodiscard]] PwmMode parse_pwm_mode(const std::string& text, const std::string& where);
 [[nodiscard]] std::uint8_t percent_to_pwm(float percent, PwmMode mode);
 
 }  // namespace hilbench

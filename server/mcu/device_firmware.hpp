@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/bench_time.hpp"
-#include "core/static_registration.hpp"
-#include "plant/plant_simulator.hpp"
+#include "core/effective_setting.hpp"
 #include "core/random_source.hpp"
+#include "plant/plant_simulator.hpp"
 
 namespace hilbench {
 
@@ -75,6 +75,8 @@ class DeviceFirmware {
   virtual void set_board_input(const std::string& name, double value) { (void)name, (void)value; }
   // Extra firmware-specific state for diagnostics (control channel, record).
   [[nodiscard]] virtual nlohmann::json state_json() const { return nlohmann::json::object(); }
+  // The user-overridable settings in effect (i2c_read_us, pwm, ...) with where each came from.
+  [[nodiscard]] virtual std::vector<EffectiveSetting> settings() const { return {}; }
 
   // Whether setup() ends with one unsolicited telemetry packet (the AeroShield family does).
   [[nodiscard]] virtual bool sends_boot_packet() const { return true; }
@@ -96,18 +98,5 @@ class DeviceFirmware {
     return std::nullopt;
   }
 };
-
-struct FirmwareOptions {
-  std::uint64_t seed = 1;
-  std::string i2c_us;       // "" = the firmware file's nominal; else a number of microseconds
-  std::string i2c_jitter;   // "" = fixed
-  std::string pwm_mode;     // "" = saturate (the seed's text); "avr" = the published sketch's wrap-around
-};
-
-using FirmwareFactory = std::function<std::unique_ptr<DeviceFirmware>(const ProtocolSpec&, const FirmwareOptions&)>;
-
-// Firmwares register by the "kind" of their protocol file's "firmware" object.
-bool register_firmware(const std::string& kind, FirmwareFactory factory);
-[[nodiscard]] std::unique_ptr<DeviceFirmware> make_firmware(const ProtocolSpec& protocol, const FirmwareOptions& options);
 
 }  // namespace hilbench

@@ -10,38 +10,6 @@
 
 namespace hilbench {
 
-namespace {
-
-struct UartSettings {
-  std::size_t rx_buffer = 64;
-  std::size_t tx_buffer = 64;
-  double loop_period_us = 8.0;
-};
-
-UartSettings parse_uart(const ProtocolSpec& protocol) {
-  UartSettings s;
-  const std::string where = protocol.file.string() + ": firmware.uart";
-  if (!protocol.firmware.contains("uart")) return s;
-  const auto& uart = protocol.firmware.at("uart");
-  if (!uart.is_object()) throw ConfigError(where + ": expected an object");
-  reject_unknown_keys(uart, {"rx_buffer_size", "tx_buffer_size", "loop_period_us"}, where);
-  const auto size = [&](const char* key, std::size_t& field) {
-    if (!uart.contains(key)) return;
-    const double v = require_number(uart.at(key), where + "." + key);
-    if (v < 2 || v > 65536 || v != std::floor(v)) throw ConfigError(where + "." + key + ": expected an integer in [2, 65536]");
-    field = static_cast<std::size_t>(v);
-  };
-  size("rx_buffer_size", s.rx_buffer);
-  size("tx_buffer_size", s.tx_buffer);
-  if (uart.contains("loop_period_us")) {
-    s.loop_period_us = require_number(uart.at("loop_period_us"), where + ".loop_period_us");
-    if (s.loop_period_us < 0) throw ConfigError(where + ".loop_period_us: expected a number >= 0");
-  }
-  return s;
-}
-
-}  // namespace
-
 McuEngine::McuEngine(const ProtocolSpec& protocol, std::unique_ptr<DeviceFirmware> firmware, PlantSimulator& plant,
                      const EngineOptions& options)
     : telemetry_layout_(protocol.telemetry),
@@ -51,18 +19,14 @@ McuEngine::McuEngine(const ProtocolSpec& protocol, std::unique_ptr<DeviceFirmwar
       plant_(plant),
       options_(options),
       rng_(options.seed),
+      poll_delay_(options.poll_delay),
       baud_(options.baud),
       byte_time_(byte_time_ns(options.baud)),
-      rx_(parse_uart(protocol).rx_buffer),
-      tx_(parse_uart(protocol).tx_buffer),
+      rx_(static_cast<std::size_t>(options.uart.rx_buffer_size)),
+      tx_(static_cast<std::size_t>(options.uart.tx_buffer_size)),
       record_columns_(firmware_->record_columns()),
       telemetry_(protocol.telemetry),
       command_(protocol.command) {
-  const UartSettings uart = parse_uart(protocol);
-  // The loop polls Serial.available() once per iteration: a command that lands just after a poll waits
-  // for the next one (seed 1.2.1), i.e. a delay uniform over one loop period.
-  poll_delay_ = options.loop_jitter.empty() ? JitterSpec::parse("uniform:0:" + std::to_string(uart.loop_period_us), 0, "loop period")
-                                            : JitterSpec::parse(options.loop_jitter, uart.loop_period_us, "--loop-jitter");
   tx_.set_byte_time(byte_time_);
 }
 

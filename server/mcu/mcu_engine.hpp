@@ -17,9 +17,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/jitter_spec.hpp"
 #include "device_firmware.hpp"
 #include "faults/fault_set.hpp"
-#include "core/jitter_spec.hpp"
 #include "packet_record.hpp"
 #include "protocol/packet_codec.hpp"
 #include "protocol/packet_layout.hpp"
@@ -27,14 +27,23 @@
 
 namespace hilbench {
 
+// The MCU's serial port and main loop, from the device file's "uart" section (alike for every firmware).
+struct UartConfig {
+  int rx_buffer_size = 64;      // HardwareSerial's ring buffers
+  int tx_buffer_size = 64;
+  double loop_period_us = 8.0;  // one pass of loop(): a command landing just after a poll waits for the next
+};
+
 struct EngineOptions {
   bool reset_on_open = true;
   double boot_ms = 2000.0;
   std::uint32_t micros_start_us = 0;  // micros() when setup() starts (to test the 32-bit wrap)
-  std::string loop_jitter;            // poll-delay spec; "" = uniform over the loop period
+  // Delay from a command's last byte to loop() noticing it: uniform over one loop period unless overridden.
+  JitterSpec poll_delay = JitterSpec::uniform(0.0, 8.0);
   std::uint64_t seed = 1;
   long baud = 250000;
   double lockstep_ts_s = 0.0;         // > 0: lockstep, the host sends a command every ts seconds
+  UartConfig uart;
 };
 
 struct McuCounters {
@@ -80,6 +89,9 @@ class McuEngine final : private McuPorts {
   void set_faults(const FaultSet* faults) { faults_ = faults; }
   [[nodiscard]] long baud() const { return baud_; }
   [[nodiscard]] bool lockstep() const { return options_.lockstep_ts_s > 0.0; }
+  // Whether a host opening the port resets this MCU: the board resets on DTR (an Uno; a native-USB 32U4
+  // does not) and the user did not turn it off.
+  [[nodiscard]] bool resets_on_host_open() const { return options_.reset_on_open && firmware_->resets_on_host_open(); }
   [[nodiscard]] BenchNs lockstep_time() const { return sim_now_; }
   [[nodiscard]] bool booted() const { return serial_open_; }
   [[nodiscard]] const McuCounters& counters() const { return counters_; }
@@ -118,7 +130,7 @@ class McuEngine final : private McuPorts {
   RandomSource rng_;
   JitterSpec poll_delay_;
   const FaultSet* faults_ = nullptr;
-  LiveSpec live_poll_delay_{"loop_jitter"};
+  LiveSpec live_poll_delay_{Fault::loop_jitter};
   long baud_;
   BenchNs byte_time_;
   RxLine rx_;

@@ -47,14 +47,11 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
     throw ConfigError(file + ": clock: 'real' is not supported by scenarios yet (lockstep only; serve a real-clock host with 'hilbench serve')");
   }
   try {
-    nominal_ = load_plant(scenario_.plant);
+    DeviceSpec device = load_device_spec(scenario_.plant);
+    nominal_ = std::move(device.plant);
+    protocol_ = std::move(device.protocol);
   } catch (const ConfigError& e) {
     throw ConfigError(relabel(file + ": plant", e));
-  }
-  try {
-    protocol_ = load_protocol(nominal_.protocol);
-  } catch (const ConfigError& e) {
-    throw ConfigError(relabel(file + ": plant (protocol)", e));
   }
   // The controller section's own keys.
   const std::string cw = file + ": controller";
@@ -151,10 +148,10 @@ ServeOptions ScenarioRunner::serve_options() const {
   o.plant = scenario_.plant;
   o.clock = ClockMode::lockstep;
   o.ts_s = scenario_.period_s;
-  o.seed = seed_;
-  o.boot_ms = scenario_.boot_ms;
+  o.device.seed = seed_;
+  o.device.boot_ms = scenario_.boot_ms;
   o.realtime = false;
-  if (scenario_.overrides.contains("integrator")) o.integrator_override = scenario_.overrides.at("integrator");
+  if (scenario_.overrides.contains("integrator")) o.device.integrator = scenario_.overrides.at("integrator");
   return o;
 }
 

@@ -31,15 +31,18 @@ nlohmann::json named(std::span<const SignalSpec> specs, std::span<const double> 
 
 nlohmann::json ServeSession::dashboard_info() {
   std::lock_guard lock(mutex_);
-  const PlantModel& model = plant_->model();
+  const PlantModel& model = device_->plant().model();
+  const McuEngine& engine = device_->engine();
   nlohmann::json telemetry = nlohmann::json::array();
-  for (const auto& f : engine_->telemetry_layout().fields()) telemetry.push_back({{"name", f.name}, {"unit", f.unit}});
+  for (const auto& f : engine.telemetry_layout().fields()) telemetry.push_back({{"name", f.name}, {"unit", f.unit}});
   nlohmann::json board = nlohmann::json::array();
-  for (const auto& in : engine_->firmware().board_inputs()) {
+  for (const auto& in : engine.firmware().board_inputs()) {
     board.push_back({{"name", in.name}, {"unit", in.unit}, {"min", in.min}, {"max", in.max}, {"meaning", in.meaning}});
   }
+  // The faults this device has (its firmware's and the wire's), as the page offers them.
   nlohmann::json faults = nlohmann::json::array();
-  for (const auto& k : fault_catalogue()) {
+  for (const Fault id : device_->faults().supported()) {
+    const FaultKind& k = fault_kind(id);
     nlohmann::json parameters = nlohmann::json::array();
     for (const auto& p : k.parameters) {
       parameters.push_back({{"key", p.key}, {"min", p.min}, {"max", p.max}, {"default", p.fallback}, {"is_spec", p.is_spec}, {"meaning", p.meaning}});
@@ -47,9 +50,10 @@ nlohmann::json ServeSession::dashboard_info() {
     faults.push_back({{"name", k.name}, {"layer", k.layer}, {"meaning", k.meaning}, {"parameters", parameters}});
   }
   return {{"mode", "serve"},
-          {"plant", plant_name_},
-          {"protocol", protocol_.name},
-          {"clock", options_.clock == ClockMode::lockstep ? "lockstep" : "real"},
+          {"plant", device_->plant_name()},
+          {"protocol", device_->protocol().name},
+          {"device", device_->describe()},
+          {"clock", clock_->lockstep() ? "lockstep" : "real"},
           {"states", signal_list(model.state_specs())},
           {"inputs", signal_list(model.input_specs())},
           {"outputs", signal_list(model.output_specs())},
@@ -63,27 +67,29 @@ nlohmann::json ServeSession::dashboard_info() {
 
 nlohmann::json ServeSession::dashboard_frame() {
   std::lock_guard lock(mutex_);
-  if (options_.clock == ClockMode::real) {
+  PlantSimulator& plant = device_->plant();
+  const McuEngine& engine = device_->engine();
+  if (clock_->plant_follows_wall()) {
     const double target = to_seconds(now_ns()) - kFrameLagS;
-    if (target > plant_->time()) plant_->advance_to(target);
+    if (target > plant.time()) plant.advance_to(target);
   }
-  const PlantModel& model = plant_->model();
-  nlohmann::json frame = {{"t_s", plant_->time()},
-                          {"states", named(model.state_specs(), plant_->state())},
-                          {"inputs", named(model.input_specs(), plant_->inputs())},
-                          {"disturbances", named(model.disturbance_specs(), plant_->disturbances())},
-                          {"outputs", named(model.output_specs(), plant_->outputs())},
-                          {"held", plant_->held()},
-                          {"booted", engine_->booted()},
-                          {"firmware", engine_->firmware().state_json()},
-                          {"faults_active", faults_.to_json()}};
-  if (!engine_->last_telemetry().empty()) {
-    PacketBuffer telemetry(engine_->telemetry_layout());
-    telemetry.assign(engine_->last_telemetry());
+  const PlantModel& model = plant.model();
+  nlohmann::json frame = {{"t_s", plant.time()},
+                          {"states", named(model.state_specs(), plant.state())},
+                          {"inputs", named(model.input_specs(), plant.inputs())},
+                          {"disturbances", named(model.disturbance_specs(), plant.disturbances())},
+                          {"outputs", named(model.output_specs(), plant.outputs())},
+                          {"held", plant.held()},
+                          {"booted", engine.booted()},
+                          {"firmware", engine.firmware().state_json()},
+                          {"faults_active", device_->faults().to_json()}};
+  if (!engine.last_telemetry().empty()) {
+    PacketBuffer telemetry(engine.telemetry_layout());
+    telemetry.assign(engine.last_telemetry());
     frame["telemetry"] = telemetry.to_json();
   }
   // The counters a class watches, read without the release thread's lock (no lateness quantiles here).
-  const McuCounters& c = engine_->counters();
+  const McuCounters& c = engine.counters();
   frame["counters"] = {{"packets_sent", packets_sent_.load()},
                        {"commands", c.commands},
                        {"nonfinite_commands", c.nonfinite_commands},
@@ -92,10 +98,10 @@ nlohmann::json ServeSession::dashboard_frame() {
                        {"rx_discarded_boot", c.rx_discarded_boot},
                        {"rx_discarded_reset", c.rx_discarded_reset},
                        {"framing_suspect", c.framing_suspect},
-                       {"wire_dropped", wire_dropped_},
-                       {"wire_corrupted", wire_corrupted_},
-                       {"tx_refused_by_host", tx_refused_.load() + (scheduler_ ? scheduler_->bytes_refused() : 0)},
-                       {"baud_garbled_bytes", baud_garbled_bytes_}};
+                       {"wire_dropped", wire_->dropped()},
+                       {"wire_corrupted", wire_->corrupted()},
+                       {"tx_refused_by_host", clock_->bytes_refused()},
+                       {"baud_garbled_bytes", line_->garbled_bytes()}};
   return frame;
 }
 

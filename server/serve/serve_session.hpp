@@ -1,6 +1,8 @@
 #pragma once
-// One running emulated device: plant, MCU engine, transport, TX scheduler, recorder, on one Boost.Asio
-// io_context (the I/O thread) plus the real-time release thread.
+// One running emulated device behind a transport: the device (plant, firmware, MCU engine, faults,
+// record), its clock (real or lockstep), the line to the host (its speed, the wire faults), the control
+// channel and the dashboard, on one Boost.Asio io_context (the I/O thread) plus, in real clock, the
+// real-time release thread.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -9,35 +11,33 @@
 #include <string>
 
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "bench_clock.hpp"
 #include "control/control_dispatch.hpp"
 #include "control/control_server.hpp"
-#include "faults/fault_set.hpp"
+#include "control_commands.hpp"
+#include "device/device.hpp"
+#include "host_line.hpp"
 #include "http/dashboard_server.hpp"
-#include "mcu/mcu_engine.hpp"
-#include "mcu/packet_recorder.hpp"
-#include "plant/plant_definition.hpp"
-#include "protocol/packet_layout.hpp"
-#include "realtime/tx_scheduler.hpp"
 #include "serve_options.hpp"
 #include "transport/serial_transport.hpp"
+#include "wire_faults.hpp"
 
 namespace hilbench {
 
-class ServeSession {
+class ServeSession final : private ControlTarget {
  public:
   ServeSession(boost::asio::io_context& io, const ServeOptions& options);
   // With a transport of the caller's (an in-process host); the transport options are then ignored.
   ServeSession(boost::asio::io_context& io, const ServeOptions& options, std::unique_ptr<SerialTransport> transport);
-  ~ServeSession();
+  ~ServeSession() override;
 
   // Starts serving; returns the ready line (without newline).
   std::string start();
   void stop();
 
-  [[nodiscard]] std::int64_t now_ns() const;  // bench time
+  [[nodiscard]] std::int64_t now_ns() const { return clock_->now_ns(); }  // bench time
   // Counters and timing statistics (printed at exit; the control channel serves them live).
   [[nodiscard]] nlohmann::json stats_json();
   // One control-channel request (already past the envelope checks); ConfigError names what was wrong.
@@ -48,61 +48,48 @@ class ServeSession {
   [[nodiscard]] nlohmann::json dashboard_frame();
   [[nodiscard]] std::uint64_t packets_sent() const { return packets_sent_.load(); }
   // For in-process runners (scenarios) between host commands in lockstep, on the session's own thread:
-  // the plant (true state, initial-state edits) and the MCU (last command and telemetry bytes).
-  [[nodiscard]] PlantSimulator& plant() { return *plant_; }
-  [[nodiscard]] const McuEngine& engine() const { return *engine_; }
-  [[nodiscard]] const ProtocolSpec& protocol() const { return protocol_; }
+  // the device (plant: true state, initial-state edits; engine: last command and telemetry bytes).
+  [[nodiscard]] Device& device() override { return *device_; }
+  [[nodiscard]] PlantSimulator& plant() { return device_->plant(); }
+  [[nodiscard]] const McuEngine& engine() const { return device_->engine(); }
+  [[nodiscard]] const ProtocolSpec& protocol() const { return device_->protocol(); }
   // Lockstep, for a host that only listens to a device without commands: runs the device up to bench
   // time t (McuEngine::listen_until) and writes what it printed to the transport.
   void listen_until(std::int64_t t);
 
  private:
+  // ControlTarget
+  double plant_now_s() override;
+  [[nodiscard]] nlohmann::json state() override;
+  BenchNs reset_mcu() override;
+  void inject_garbage(std::size_t count) override;
+
   void on_opened(std::int64_t mono);
   void on_closed(std::int64_t mono);
   void on_received(std::span<const std::uint8_t> bytes, std::int64_t mono);
-  void pump();           // hand scheduled bytes on; arm the event timer (caller holds mutex_)
-  // Wire faults: on bytes from the host before the MCU sees them, on bytes the MCU sends.
-  std::vector<std::uint8_t> wire_in(std::span<const std::uint8_t> bytes);
-  void wire_out(std::vector<ScheduledByte>& bytes);
-  void garble_for_host_baud(std::vector<ScheduledByte>& bytes);
-  void count_garbled(std::size_t bytes);  // and warn once
-  void inject_garbage(std::size_t count);
-  void arm_timer();
+  void handle_open(std::int64_t mono);   // caller holds mutex_
+  void apply_pending_open();              // caller holds mutex_
+  void pump();                            // hand scheduled bytes on; arm the event timer (caller holds mutex_)
+  void arm_timer(BenchNs wake_bench);
   void on_packet_done(const std::shared_ptr<PacketRecord>& record, std::int64_t actual_ns, bool delivered);
-  void follow_host_baud();
-  [[nodiscard]] double plant_now_s();  // advances the plant to now (never back) and returns its time
-  [[nodiscard]] nlohmann::json state_json();
+  void wire_out(std::vector<ScheduledByte>& bytes);
 
   boost::asio::io_context& io_;
   ServeOptions options_;
-  std::string plant_name_;
-  ProtocolSpec protocol_;
-  std::unique_ptr<PlantSimulator> plant_;
-  std::unique_ptr<McuEngine> engine_;
+  std::unique_ptr<BenchClock> clock_;
+  std::unique_ptr<Device> device_;
   std::unique_ptr<SerialTransport> transport_;
-  std::unique_ptr<TxScheduler> scheduler_;
-  std::unique_ptr<PacketRecorder> recorder_;
+  std::unique_ptr<HostLine> line_;
+  std::unique_ptr<WireFaults> wire_;
   boost::asio::steady_timer event_timer_;
   // Lockstep on a pty: the host's open is handled once it has settled (see on_opened).
   boost::asio::steady_timer open_settle_timer_;
   std::optional<std::int64_t> pending_open_mono_;
-  void handle_open(std::int64_t mono);   // caller holds mutex_
-  void apply_pending_open();              // caller holds mutex_
   ControlDispatcher dispatcher_;  // every control request, from the channel or the dashboard
   std::unique_ptr<ControlServer> control_;
   std::unique_ptr<DashboardServer> http_;
-  FaultSet faults_;
-  RandomSource fault_rng_;  // wire faults: their own stream of the --seed generator
-  std::uint64_t wire_dropped_ = 0, wire_corrupted_ = 0;
-  LiveSpec reply_delay_{"reply_delay"};
-  std::int64_t epoch_ns_;
-  std::recursive_mutex mutex_;  // engine and plant; the control channel shares it
+  std::recursive_mutex mutex_;  // the device; the control channel shares it
   std::atomic<std::uint64_t> packets_sent_{0};
-  std::atomic<std::uint64_t> tx_refused_{0};
-  bool warned_baud_ = false;
-  // The host's speed when it differs from a fixed --baud: both directions then decode as garbage.
-  std::optional<long> mismatched_host_baud_;
-  std::uint64_t baud_garbled_bytes_ = 0;  // bytes sent in either direction while mismatched
   bool stopped_ = false;
 };
 

@@ -19,7 +19,7 @@ add_library(hilbench_firmware OBJECT
   uart_frame_timing.cpp
   aeroshield_board.cpp
   firmware_runner.cpp
-  ../commands/firmware_command.cpp
+  firmware_command.cpp  # the subcommand exists only where simavr does
 )
 # SYSTEM: simavr's own headers are not -Wpedantic clean; ours are.
 target_include_directories(hilbench_firmware SYSTEM PRIVATE ${SIMAVR_INCLUDE_DIR})

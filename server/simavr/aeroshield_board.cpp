@@ -1,36 +1,57 @@
 #include "aeroshield_board.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
-#include <numbers>
 #include <span>
+#include <string_view>
 
 #include "core/config_error.hpp"
-#include "mcu/firmware_config.hpp"
+#include "emulated/aeroshield_firmware.hpp"
 #include "simavr.hpp"
 
 namespace hilbench {
 
-AeroShieldBoard::AeroShieldBoard(AvrMachine& machine, PlantSimulator& plant, const ProtocolSpec& protocol)
-    : machine_(machine), plant_(plant), data_(machine.avr()->data) {
-  const std::string mcu = machine.mcu();
-  if (mcu != "atmega328p" && mcu != "atmega328" && mcu != "atmega168" && mcu != "atmega168p" && mcu != "atmega88") {
+namespace {
+
+// The MCUs with the Uno's pinout for this board: OC0B on PD5, ADC3 on PC3, the TWI pins, and the same
+// data-space addresses for the registers the board watches.
+constexpr std::array<std::string_view, 5> kUnoCompatible{"atmega328p", "atmega328", "atmega168", "atmega168p", "atmega88"};
+
+HILBENCH_REGISTRATION = SimavrBoardRegistry::instance().add({
+    "aeroshield",
+    "the AeroShield around an Uno: AS5600 at 0x36 on TWI, motor on D5 (OC0B), potentiometer on A3",
+    [](AvrMachine& machine, PlantSimulator& plant, const DeviceSpec& spec) -> std::unique_ptr<SimavrBoard> {
+      const auto& config = dynamic_cast<const AeroShieldConfig&>(*spec.firmware_config);
+      return std::make_unique<AeroShieldBoard>(machine, plant, static_cast<const AeroShieldHardware&>(config));
+    },
+});
+
+}  // namespace
+
+AeroShieldBoard::AeroShieldBoard(AvrMachine& machine, PlantSimulator& plant, const AeroShieldHardware& hardware)
+    : machine_(machine), plant_(plant), hardware_(hardware), data_(machine.avr()->data) {
+  const std::string& mcu = machine.mcu();
+  if (std::find(kUnoCompatible.begin(), kUnoCompatible.end(), mcu) == kUnoCompatible.end()) {
     throw ConfigError("--role device: the AeroShield is wired for an Uno's ATmega328P (D5 = OC0B, A3, TWI); --mcu " + mcu +
                       " does not have those pins there");
   }
-  const FirmwareConfig config(protocol, {"timing", "boot", "sensor", "potentiometer", "actuator"});
-  magnet_rest_rad_ = config.number("sensor", "magnet_rest_deg", 137.0, -360, 720) * std::numbers::pi / 180.0;
-  full_scale_vrms_ = config.number("actuator", "full_scale_vrms", 3.7, 0, 1e9);
   twi_ = std::make_unique<As5600TwiSlave>(sensor_, [this] { latch_magnet(); });
   bus_ = std::make_unique<AvrTwiMaster>(machine.avr(), *twi_, [this] { return machine_.now_ns(); });
-  set_potentiometer(config.number("potentiometer", "default_percent", 50.0, 0, 100));
+  set_potentiometer(hardware_.potentiometer_percent);
   latch_magnet();
 }
 
+bool AeroShieldBoard::set_board_input(const std::string& name, double value) {
+  if (name != "pot") return false;
+  set_potentiometer(value);
+  return true;
+}
+
 void AeroShieldBoard::set_potentiometer(double percent) {
-  // The 10-bit count the protocol-level emulation reads for this knob position (floor(p/100 · 1024),
-  // at most 1023), turned into the wiper voltage that simavr's ADC (count = mV · 1023 / AVCC) reads as
-  // exactly that count.
-  const double counts = std::clamp(std::floor(percent / 100.0 * 1024.0), 0.0, 1023.0);
+  // The 10-bit count the protocol-level emulation reads for this knob position, turned into the wiper
+  // voltage that simavr's ADC (count = mV · 1023 / AVCC) reads as exactly that count.
+  const double counts = AeroShieldHardware::adc_count(percent);
   const auto avcc = static_cast<std::uint32_t>(machine_.avr()->avcc);
   auto mv = static_cast<std::uint32_t>(std::ceil(counts * avcc / 1023.0));
   while (mv > 0 && (mv - 1) * 1023u / avcc >= counts) --mv;
@@ -38,11 +59,16 @@ void AeroShieldBoard::set_potentiometer(double percent) {
   avr_raise_irq(avr_io_getirq(machine_.avr(), AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC3), mv);
 }
 
-std::int64_t AeroShieldBoard::uart_frame_ns() const {
-  const unsigned ubrr = ((data_[kUbrr0h] & 0x0Fu) << 8) | data_[kUbrr0l];
-  const unsigned divisor = (data_[kUcsr0a] & 0x02u) != 0 ? 8u : 16u;  // U2X0 doubles the speed
-  const double baud = static_cast<double>(machine_.frequency()) / (divisor * (ubrr + 1.0));
-  return static_cast<std::int64_t>(10.0 / baud * 1e9);
+void AeroShieldBoard::add_stats(nlohmann::json& j) const {
+  const auto& r = twi_->read_timing();
+  j["i2c_reads"] = r.count;
+  j["i2c_read_us_mean"] = r.mean_us();
+  j["i2c_read_us_min"] = r.min_us;
+  j["i2c_read_us_max"] = r.max_us;
+  j["i2c_transactions"] = twi_->transactions();
+  j["pwm"] = pwm_;
+  j["pwm_changes"] = pwm_changes_;
+  j["theta_rad"] = plant_.state()[0];
 }
 
 void AeroShieldBoard::d5_changed(const std::uint8_t key[4]) {
@@ -62,14 +88,14 @@ void AeroShieldBoard::d5_changed(const std::uint8_t key[4]) {
   pwm_ = pwm;
   ++pwm_changes_;
   // The support library's RMS voltage mapping, as `hilbench serve` applies it.
-  const double u = full_scale_vrms_ * std::sqrt(static_cast<double>(pwm) / 255.0);
+  const double u = hardware_.motor_vrms(pwm);
   plant_.advance_to(std::max(plant_.time(), static_cast<double>(machine_.now_ns()) * 1e-9));
   plant_.set_inputs(std::span<const double>(&u, 1));
 }
 
 void AeroShieldBoard::latch_magnet() {
   plant_.advance_to(std::max(plant_.time(), static_cast<double>(machine_.now_ns()) * 1e-9));
-  sensor_.set_magnet_angle(magnet_rest_rad_ + plant_.state()[0]);
+  sensor_.set_magnet_angle(hardware_.magnet_angle_rad(plant_.state()[0]));
 }
 
 }  // namespace hilbench

@@ -18,13 +18,13 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
 
-#include "aeroshield_board.hpp"
 #include "avr_machine.hpp"
 #include "core/config_error.hpp"
+#include "device/device_spec.hpp"
 #include "inprocess_device.hpp"
-#include "plant/plant_definition.hpp"
 #include "protocol/packet_layout.hpp"
 #include "realtime/realtime_thread.hpp"
+#include "simavr_board.hpp"
 #include "transport/serial_transport.hpp"
 #include "uart_bridge.hpp"
 
@@ -86,12 +86,19 @@ class Simulation {
       device_->power_on(machine_.now_ns());
     }
     if (options.role == FirmwareRole::device) {
-      PlantDefinition plant = load_plant(options.plant);
-      const ProtocolSpec protocol = load_protocol(plant.protocol.empty() ? plant.name : plant.protocol);
-      plant_ = std::make_unique<PlantSimulator>(std::move(plant.model), plant.integrator);
+      // The board the device's firmware runs on, wired to the plant: --plant decides both.
+      DeviceSpec spec = load_device_spec(options.plant);
+      const SimavrBoardKind* board = SimavrBoardRegistry::instance().find(spec.firmware->name);
+      if (board == nullptr) {
+        throw ConfigError("--role device: plant " + options.plant + " is served as " + spec.describe() +
+                          ", and hilbench firmware has no simavr board for it (boards: " + SimavrBoardRegistry::instance().known() + ")");
+      }
+      plant_ = std::make_unique<PlantSimulator>(std::move(spec.plant.model), spec.plant.integrator);
       plant_->reset(0.0);
-      board_ = std::make_unique<AeroShieldBoard>(machine_, *plant_, protocol);
-      if (options.potentiometer_percent) board_->set_potentiometer(*options.potentiometer_percent);
+      board_ = board->create(machine_, *plant_, spec);
+      if (options.potentiometer_percent && !board_->set_board_input("pot", *options.potentiometer_percent)) {
+        throw ConfigError("--pot: the " + spec.device + " board has no potentiometer");
+      }
     }
     power_on();
   }
@@ -106,7 +113,7 @@ class Simulation {
       std::int64_t now = machine_.now_ns();
       if (now >= stop_at) break;
       // Lockstep with the device in process: both boards run on simavr's clock, freely.
-      std::int64_t horizon = options_.clock == FirmwareClock::real ? wall_horizon(now) : device_ ? kNever : lockstep_horizon();
+      std::int64_t horizon = options_.clock == ClockMode::real ? wall_horizon(now) : device_ ? kNever : lockstep_horizon();
       if (awaiting_host_) horizon = now;
       horizon = std::min({horizon, stop_at, now + kChunkNs});
       const std::int64_t due = uart_.feed(now);
@@ -124,7 +131,7 @@ class Simulation {
       }
       flush_tx();
       // Nothing to simulate yet: real clock, the wall has to catch up; lockstep, the host has to write.
-      const std::int64_t wake = options_.clock == FirmwareClock::real ? epoch_ + now : monotonic_ns() + 50'000'000;
+      const std::int64_t wake = options_.clock == ClockMode::real ? epoch_ + now : monotonic_ns() + 50'000'000;
       handle(events_.take(wake, stop));
     }
     flush_tx();
@@ -153,16 +160,8 @@ class Simulation {
     }
     if (device_) j["device"] = device_->stats();
     if (board_) {
-      const auto& r = board_->angle_read_timing();
-      j["i2c_reads"] = r.count;
-      j["i2c_read_us_mean"] = r.mean_us();
-      j["i2c_read_us_min"] = r.min_us;
-      j["i2c_read_us_max"] = r.max_us;
-      j["uart_baud"] = 1e10 / static_cast<double>(board_->uart_frame_ns());
-      j["i2c_transactions"] = board_->i2c_transactions();
-      j["pwm"] = board_->pwm();
-      j["pwm_changes"] = board_->pwm_changes();
-      j["theta_rad"] = plant_->state()[0];
+      j["uart_baud"] = uart_.baud();
+      board_->add_stats(j);
     }
     return j;
   }
@@ -176,7 +175,7 @@ class Simulation {
   // not depend on how long the host took to open the port (the plant starts at rest at the open).
   void power_on() {
     reset_line();
-    awaiting_host_ = options_.clock == FirmwareClock::lockstep && resets_on_open();
+    awaiting_host_ = options_.clock == ClockMode::lockstep && resets_on_open();
   }
 
   void reset_line() {
@@ -250,7 +249,7 @@ class Simulation {
   // before the next command: the seed's "full cycle". Needs the UART speed, so the device role only.
   void finish_exchange() {
     if (group_start_ns_ < 0 || last_tx_ns_ < group_start_ns_ || !board_) return;
-    const double us = static_cast<double>(last_tx_ns_ + board_->uart_frame_ns() - group_start_ns_) * 1e-3;
+    const double us = static_cast<double>(last_tx_ns_ + uart_.frame_ns() - group_start_ns_) * 1e-3;
     exchange_us_min_ = exchanges_ == 0 ? us : std::min(exchange_us_min_, us);
     exchange_us_max_ = exchanges_ == 0 ? us : std::max(exchange_us_max_, us);
     exchange_us_sum_ += us;
@@ -284,7 +283,7 @@ class Simulation {
   // as it does a host's write), a later one starts the next.
   void send_to_device(const std::vector<TimedByte>& tx) {
     const double baud = uart_.baud();
-    const auto frame_ns = static_cast<std::int64_t>(10.0 / baud * 1e9);
+    const std::int64_t frame_ns = uart_.frame_ns();
     std::vector<std::uint8_t> burst;
     std::int64_t burst_start = 0, previous = 0;
     for (const TimedByte& b : tx) {
@@ -344,7 +343,7 @@ class Simulation {
     // when the byte was read; when a loaded machine makes it fall further behind, the byte still goes
     // in at once (a late simulation must not also delay the host's bytes by its lag).
     (void)mono_ns;
-    if (options_.clock == FirmwareClock::real) return now;
+    if (options_.clock == ClockMode::real) return now;
     if (origin_ < 0) return now;  // still booting: the bytes meet a UART that is not listening yet
     // Grouped by count, so the same byte stream always gets the same times however the OS chunks it;
     // simavr then spaces a group's bytes at the firmware's baud rate.
@@ -359,7 +358,7 @@ class Simulation {
   AvrMachine machine_;
   UartBridge uart_;
   std::unique_ptr<PlantSimulator> plant_;
-  std::unique_ptr<AeroShieldBoard> board_;
+  std::unique_ptr<SimavrBoard> board_;
   std::unique_ptr<InProcessDevice> device_;
   HostEvents events_;
 
@@ -384,7 +383,7 @@ class Simulation {
 };
 
 std::string describe_clock(const FirmwareRunOptions& o) {
-  if (o.clock == FirmwareClock::real) return "real clock";
+  if (o.clock == ClockMode::real) return "real clock";
   char b[64];
   std::snprintf(b, sizeof b, "lockstep ts %g s", o.ts_s);
   return b;

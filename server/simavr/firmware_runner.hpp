@@ -15,10 +15,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "device/device_options.hpp"  // ClockMode
+
 namespace hilbench {
 
 enum class FirmwareRole { device, controller };
-enum class FirmwareClock { real, lockstep };
 
 struct FirmwareRunOptions {
   std::filesystem::path image;
@@ -30,7 +31,7 @@ struct FirmwareRunOptions {
   std::string link;    // a new pty with this symlink ...
   std::string attach;  // ... or an existing tty
   long baud = 250000;  // termios speed of our end of the pty/tty (the firmware sets its own UART speed)
-  FirmwareClock clock = FirmwareClock::real;
+  ClockMode clock = ClockMode::real;
   double ts_s = 0.02;            // lockstep: host period
   std::size_t group_bytes = 4;   // lockstep: bytes per host command
   double bootloader_ms = 400.0;  // reset → the firmware's first instruction (Uno's optiboot wait)

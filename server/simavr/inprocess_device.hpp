@@ -19,10 +19,7 @@
 
 namespace hilbench {
 
-class McuEngine;
-class PacketRecorder;
-class PlantSimulator;
-struct ProtocolSpec;
+class Device;
 
 struct InProcessDeviceOptions {
   std::string plant = "aeroshield";
@@ -53,12 +50,8 @@ class InProcessDevice {
   [[nodiscard]] nlohmann::json stats() const;
 
  private:
-  std::unique_ptr<ProtocolSpec> protocol_;
-  std::unique_ptr<PlantSimulator> plant_;
-  std::unique_ptr<McuEngine> engine_;
-  std::unique_ptr<PacketRecorder> recorder_;
+  std::unique_ptr<Device> device_;
   std::uint64_t packets_sent_ = 0;
-  std::string plant_name_;
 };
 
 }  // namespace hilbench

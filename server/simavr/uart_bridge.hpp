@@ -40,6 +40,10 @@ class UartBridge {
   void after_reset();
 
   [[nodiscard]] double baud() const { return frame_timing_.baud(); }  // the firmware's UART speed now
+  // One frame on the wire at that speed and framing (start, data, parity, stop bits), ns.
+  [[nodiscard]] std::int64_t frame_ns() const {
+    return static_cast<std::int64_t>(static_cast<double>(frame_timing_.frame_bits()) * 1e9 / frame_timing_.baud() + 0.5);
+  }
   [[nodiscard]] bool receiver_enabled() const { return frame_timing_.receiver_enabled(); }
   [[nodiscard]] std::uint64_t tx_bytes() const { return tx_total_; }
   [[nodiscard]] std::uint64_t rx_bytes() const { return rx_total_; }

@@ -5,23 +5,20 @@
 #include <cstring>
 #include <limits>
 
-#include "mcu/mcu_engine.hpp"
-#include "plant/plant_definition.hpp"
-#include "protocol/packet_layout.hpp"
+#include "device/device.hpp"
 
 namespace hilbench::test {
 namespace {
 
+// The AeroShield, built as serve builds it; `loop_jitter` empty: the device file's (uniform over its loop period).
 struct Rig {
   explicit Rig(long baud, std::string loop_jitter = "fixed:0") {
-    PlantDefinition def = load_plant("aeroshield");
-    protocol = load_protocol(def.protocol);
-    plant = std::make_unique<PlantSimulator>(std::move(def.model), def.integrator);
-    EngineOptions o;
+    DeviceOptions o;
     o.boot_ms = 0;
     o.baud = baud;
-    o.loop_jitter = std::move(loop_jitter);
-    engine = std::make_unique<McuEngine>(protocol, make_firmware(protocol, {}), *plant, o);
+    if (!loop_jitter.empty()) o.loop_jitter = std::move(loop_jitter);
+    device = build_device(load_device_spec("aeroshield"), o);
+    engine = &device->engine();
     engine->power_on(0);
     engine->run_until(std::numeric_limits<BenchNs>::max());
     boot_bytes = engine->take_scheduled();
@@ -33,9 +30,8 @@ struct Rig {
     engine->run_until(std::numeric_limits<BenchNs>::max());
     return engine->take_scheduled();
   }
-  ProtocolSpec protocol;
-  std::unique_ptr<PlantSimulator> plant;
-  std::unique_ptr<McuEngine> engine;
+  std::unique_ptr<Device> device;
+  McuEngine* engine = nullptr;
   std::vector<ScheduledByte> boot_bytes;
 };
 
@@ -77,12 +73,10 @@ TEST(McuEngine, CycleAt115200MatchesTheSeedsMeasuredMean) {
 }
 
 TEST(McuEngine, BytesBeforeSerialBeginAreDiscarded) {
-  PlantDefinition def = load_plant("aeroshield");
-  const ProtocolSpec protocol = load_protocol(def.protocol);
-  PlantSimulator plant(std::move(def.model), def.integrator);
-  EngineOptions o;
+  DeviceOptions o;
   o.boot_ms = 100;
-  McuEngine engine(protocol, make_firmware(protocol, {}), plant, o);
+  const auto device = build_device(load_device_spec("aeroshield"), o);
+  McuEngine& engine = device->engine();
   engine.power_on(0);
   const std::uint8_t junk[6] = {1, 2, 3, 4, 5, 6};
   engine.receive(junk, 10 * kNsPerMs, 10 * kNsPerMs);
@@ -92,14 +86,12 @@ TEST(McuEngine, BytesBeforeSerialBeginAreDiscarded) {
 }
 
 TEST(McuEngine, CalibrationZeroIsWhereThePendulumHangsAtBoot) {
-  PlantDefinition def = load_plant("aeroshield");
-  const ProtocolSpec protocol = load_protocol(def.protocol);
-  PlantSimulator plant(std::move(def.model), def.integrator);
-  // Swinging when the MCU boots: the zero is wherever the pendulum is at the calibration instant.
-  plant.reset(0.0, std::vector<double>{0.4, 0.0, 0.0});
-  EngineOptions o;
+  DeviceOptions o;
   o.boot_ms = 0;
-  McuEngine engine(protocol, make_firmware(protocol, {}), plant, o);
+  const auto device = build_device(load_device_spec("aeroshield"), o);
+  // Swinging when the MCU boots: the zero is wherever the pendulum is at the calibration instant.
+  device->plant().reset(0.0, std::vector<double>{0.4, 0.0, 0.0});
+  McuEngine& engine = device->engine();
   engine.power_on(0);
   engine.run_until(std::numeric_limits<BenchNs>::max());
   ASSERT_FALSE(engine.last_telemetry().empty());

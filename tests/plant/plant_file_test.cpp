@@ -31,7 +31,7 @@ TEST(PlantFile, ShippedPresetLoads) {
   const PlantDefinition def = load_plant("aeroshield");
   EXPECT_EQ(def.model->model_name(), "aeroshield");
   EXPECT_DOUBLE_EQ(def.model->parameters().get("motor_tau_s"), 0.0922);
-  EXPECT_EQ(def.protocol, "aeroshield");
+  EXPECT_EQ(def.device, "aeroshield");
 }
 
 TEST(PlantFile, SyntaxErrorNamesFileLineAndColumn) {

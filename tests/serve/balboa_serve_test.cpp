@@ -10,6 +10,7 @@
 #include <cstring>
 #include <thread>
 
+#include "device/device_spec.hpp"
 #include "plant/plant_definition.hpp"
 #include "protocol/packet_layout.hpp"
 #include "serve/balboa_rocky_host.hpp"
@@ -100,7 +101,7 @@ TEST(BalboaBinary, CppHostClosesTheReportsLoopOverAPtyInRealTime) {
   EXPECT_EQ(host.read_line(5.0), "--- MCU starting ---\r\n");
   std::vector<std::uint8_t> packet = host.read(36, 5.0);
   ASSERT_EQ(packet.size(), 36u) << "boot packet";
-  const ProtocolSpec protocol = load_protocol(load_plant("balboa-seed002").protocol);
+  const ProtocolSpec protocol = load_device_spec("balboa-seed002").protocol;
   BalboaPacketHost balboa(protocol.telemetry, protocol.command);  // the sketch's tuned gains
   const controllers::BalboaRockyHost& rocky = balboa.rocky;
   using clock = std::chrono::steady_clock;

@@ -9,10 +9,10 @@
 
 #include "core/config_error.hpp"
 #include "core/fixtures_path.hpp"
-#include "mcu/mcu_engine.hpp"
-#include "plant/plant_definition.hpp"
+#include "device/device.hpp"
 #include "protocol/packet_layout.hpp"
 #include "protocol/text_line_layout.hpp"
+#include "support/device_files.hpp"
 #include "support/temp_dir.hpp"
 
 namespace hilbench::test {
@@ -22,16 +22,14 @@ constexpr BenchNs kMs = kNsPerMs;
 
 // The robot on the bench: the plant, the engine running the sketch, and what it printed with times.
 struct Rocky {
-  explicit Rocky(std::uint64_t seed = 1) : def(load_plant("balboa-seed002-firmware")), protocol(load_protocol(def.protocol)) {
-    FirmwareOptions fo;
-    fo.seed = seed;
-    auto firmware = make_firmware(protocol, fo);
-    plant = std::make_unique<PlantSimulator>(std::move(def.model), def.integrator);
-    EngineOptions eo;
-    eo.baud = protocol.baud;
-    eo.boot_ms = 1101.0;  // nominal: settle 1000 ms + 100 calibration reads + 1
-    eo.seed = seed;
-    engine = std::make_unique<McuEngine>(protocol, std::move(firmware), *plant, eo);
+  explicit Rocky(std::uint64_t seed = 1) {
+    DeviceOptions o;
+    o.boot_ms = 1101.0;  // nominal: settle 1000 ms + 100 calibration reads + 1
+    o.seed = seed;
+    device = build_device(load_device_spec("balboa-seed002-firmware"), o);
+    plant = &device->plant();
+    engine = &device->engine();
+    protocol = &device->protocol();
   }
   // Runs to t and appends the bytes released by then.
   void run_to(BenchNs t) {
@@ -50,10 +48,10 @@ struct Rocky {
   }
   [[nodiscard]] nlohmann::json state() const { return engine->firmware().state_json(); }
 
-  PlantDefinition def;
-  ProtocolSpec protocol;
-  std::unique_ptr<PlantSimulator> plant;
-  std::unique_ptr<McuEngine> engine;
+  std::unique_ptr<Device> device;
+  PlantSimulator* plant = nullptr;
+  McuEngine* engine = nullptr;
+  const ProtocolSpec* protocol = nullptr;
   std::string text;
   std::vector<BenchNs> line_times;
   double max_tilt = 0;
@@ -75,7 +73,7 @@ TEST(BalboaText, ArmsAfterTheDwellAndPrintsTheTabSeparatedLine) {
   for (const auto& l : lines) starting = starting || l == "Starting\r\n";
   EXPECT_TRUE(starting) << r.text;
   // Every telemetry line: five 2-decimal fields, tabs, CR LF; the angle is the held tilt, speedCont 0.00.
-  TextLine parsed(*r.protocol.telemetry_line);
+  TextLine parsed(*r.protocol->telemetry_line);
   parsed.parse(lines.front());
   EXPECT_EQ(lines.front(), "0.03\t0.00\t0.00\t0.00\t0.00\r\n");
   EXPECT_NEAR(parsed.get_number(0), 0.03, 1e-12);
@@ -164,17 +162,17 @@ TEST(BalboaTextLayout, ArduinoFloatPrintingAndLayoutErrors) {
   // The layout is data: a field the firmware has no variable for is named at load.
   bad = proto;
   bad["telemetry"]["fields"][4]["name"] = "battery_mv";
-  const ProtocolSpec loaded = [&] {
-    std::ofstream(dir / "q.json") << bad.dump();
-    return load_protocol((dir / "q.json").string());
-  }();
-  try {
-    (void)make_firmware(loaded, FirmwareOptions{});
-    ADD_FAILURE() << "expected an error";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("q.json: telemetry.fields[4] (battery_mv): the balboa_text firmware has no such variable"),
-              std::string::npos)
-        << e.what();
+  {
+    TempDir files;
+    const std::string plant = edited_preset(files, "balboa-seed002-firmware", {.protocol = [&](nlohmann::json& p) { p = bad; }});
+    try {
+      (void)build_device(load_device_spec(plant), DeviceOptions{});
+      ADD_FAILURE() << "expected an error";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("protocol.json: telemetry.fields[4] (battery_mv): the balboa_text firmware has no such variable"),
+                std::string::npos)
+          << e.what();
+    }
   }
   // Reordered, with other decimals: the line follows the file.
   auto reordered = proto;

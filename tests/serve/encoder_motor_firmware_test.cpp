@@ -45,7 +45,7 @@ class EncoderMotorDevice : public ::testing::Test {
     // The furuta-seed000 preset served with the rotary-pendulum protocol.
     nlohmann::json plant;
     std::ifstream(locate_fixture("plant", "plants", "furuta-seed000").file) >> plant;
-    plant["protocol"] = "furuta";
+    plant["device"] = "furuta";
     std::ofstream(dir_ / "furuta.json") << plant.dump();
     ServeOptions options;
     options.plant = (dir_ / "furuta.json").string();

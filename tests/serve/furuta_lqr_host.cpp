@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "device/device_spec.hpp"
+#include "emulated/encoder_motor_firmware.hpp"
 #include "plant/plant_definition.hpp"
 #include "protocol/packet_layout.hpp"
 #include "support/run_process.hpp"
@@ -45,16 +47,17 @@ LqrGains lqr_from_cli(const std::string& preset, const std::vector<double>& Q, d
 
 FurutaLqrHost::FurutaLqrHost(const std::string& preset, LqrGains gains, const std::map<std::string, double>& boot_pose,
                              const std::string& wrapped_state, double derivative_filter_s)
-    : FurutaLqrHost(load_plant(preset), std::move(gains), boot_pose, wrapped_state, derivative_filter_s) {}
+    : FurutaLqrHost(load_device_spec(preset), std::move(gains), boot_pose, wrapped_state, derivative_filter_s) {}
 
-FurutaLqrHost::FurutaLqrHost(const PlantDefinition& plant, LqrGains gains, const std::map<std::string, double>& boot_pose,
+FurutaLqrHost::FurutaLqrHost(const DeviceSpec& device, LqrGains gains, const std::map<std::string, double>& boot_pose,
                              const std::string& wrapped_state, double derivative_filter_s)
-    : FurutaLqrHost(plant, load_protocol(plant.protocol), std::move(gains), boot_pose, wrapped_state, derivative_filter_s) {}
-
-FurutaLqrHost::FurutaLqrHost(const PlantDefinition& plant, const ProtocolSpec& protocol, LqrGains gains,
-                             const std::map<std::string, double>& boot_pose, const std::string& wrapped_state,
-                             double derivative_filter_s)
-    : gains_(std::move(gains)), telemetry_(protocol.telemetry), command_(protocol.command), banner_(protocol.banner), baud_(protocol.baud) {
+    : gains_(std::move(gains)),
+      telemetry_(device.protocol.telemetry),
+      command_(device.protocol.command),
+      banner_(device.protocol.banner),
+      baud_(device.protocol.baud) {
+  const ProtocolSpec& protocol = device.protocol;
+  const PlantDefinition& plant = device.plant;
   const std::string& preset = plant.name;
   if (command_.layout().fields().size() != 1 || command_.layout().field(0).type != FieldType::f32) {
     throw std::runtime_error(protocol.name + ": this host sends one f32 command, the layout has " +
@@ -66,14 +69,13 @@ FurutaLqrHost::FurutaLqrHost(const PlantDefinition& plant, const ProtocolSpec& p
   // The host's knowledge of its encoders: which field counts which shaft, and the counts per turn
   // (the preset's parameter, as a lab reads it off the encoder's data sheet).
   std::vector<std::string> outputs;
-  for (const auto& e : protocol.firmware.at("encoders")) {
+  for (const EncoderChannel& e : dynamic_cast<const EncoderMotorConfig&>(*device.firmware_config).encoders) {
     Channel c;
-    c.field = telemetry_.layout().index_of(e.at("field").get<std::string>());
-    const auto& cpt = e.at("counts_per_turn");
-    const double counts = cpt.is_string() ? plant.model->parameters().get(cpt.get<std::string>()) : cpt.get<double>();
-    const double direction = e.value("direction", 1.0);
+    c.field = telemetry_.layout().index_of(e.field);
+    const double counts = e.counts_per_turn_param.empty() ? e.counts_per_turn : plant.model->parameters().get(e.counts_per_turn_param);
+    const double direction = e.direction;
     c.rad_per_count = direction * 2.0 * std::numbers::pi / counts;
-    const std::string output = e.at("output").get<std::string>();
+    const std::string& output = e.output;
     if (const auto at = boot_pose.find(output); at != boot_pose.end()) c.zero_rad = at->second;
     c.wrap = output == wrapped_state;
     outputs.push_back(output);

@@ -14,8 +14,7 @@
 #include "protocol/packet_codec.hpp"
 
 namespace hilbench {
-struct PlantDefinition;
-struct ProtocolSpec;
+struct DeviceSpec;
 }  // namespace hilbench
 
 namespace hilbench::test {
@@ -52,11 +51,9 @@ class FurutaLqrHost {
   [[nodiscard]] long baud() const { return baud_; }
 
  private:
-  FurutaLqrHost(const PlantDefinition& plant, LqrGains gains, const std::map<std::string, double>& boot_pose,
+  // The host's knowledge of the rig: its plant (parameters), protocol and encoders, as its files say.
+  FurutaLqrHost(const DeviceSpec& device, LqrGains gains, const std::map<std::string, double>& boot_pose,
                 const std::string& wrapped_state, double derivative_filter_s);
-  FurutaLqrHost(const PlantDefinition& plant, const ProtocolSpec& protocol, LqrGains gains,
-                const std::map<std::string, double>& boot_pose, const std::string& wrapped_state,
-                double derivative_filter_s);
   struct Channel {
     std::size_t field = 0;
     double rad_per_count = 0.0, zero_rad = 0.0;

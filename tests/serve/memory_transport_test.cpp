@@ -17,9 +17,9 @@ struct InProcessDevice {
     ServeOptions options;
     options.clock = ClockMode::lockstep;
     options.ts_s = 0.01;
-    options.seed = seed;
+    options.device.seed = seed;
     options.realtime = false;
-    options.loop_jitter = "uniform:0:8";
+    options.device.loop_jitter = "uniform:0:8";
     auto transport = std::make_unique<MemoryTransport>();
     line = transport.get();
     session = std::make_unique<ServeSession>(io, options, std::move(transport));

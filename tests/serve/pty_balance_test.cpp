@@ -23,6 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "device/device_spec.hpp"
 #include "periodic_timer.hpp"
 #include "plant/plant_definition.hpp"
 #include "protocol/packet_layout.hpp"
@@ -242,7 +243,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, FurutaPtyBalance,
 // where the reasons are); the sketch's tuned gains fall (balboa_serve_test.cpp).
 TEST(BalboaPtyBalance, ReportsFivePoleDesignOnTheImuAndEncodersKeepsItUpForTenSecondsInRealTime) {
   const std::string preset = "balboa-seed002";
-  const ProtocolSpec protocol = load_protocol(load_plant(preset).protocol);
+  const ProtocolSpec protocol = load_device_spec(preset).protocol;
   BalboaPacketHost host(protocol.telemetry, protocol.command, controllers::RockyGains::five_pole_design());
   const controllers::BalboaRockyHost& rocky = host.rocky;
   TempDir dir;

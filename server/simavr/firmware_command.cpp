@@ -33,9 +33,9 @@ FirmwareRunOptions parse_firmware_options(const cli::ParsedOptions& o) {
   f.link = o.has("link") ? o.get("link") : "./" + (f.role == FirmwareRole::device ? f.plant : std::string("controller")) + ".tty";
   const std::string clock = o.get("clock");
   if (clock == "real") {
-    f.clock = FirmwareClock::real;
+    f.clock = ClockMode::real;
   } else if (clock == "lockstep") {
-    f.clock = FirmwareClock::lockstep;
+    f.clock = ClockMode::lockstep;
   } else {
     throw cli::UsageError("hilbench firmware: --clock: expected real or lockstep, got '" + clock + "'");
   }
@@ -53,7 +53,7 @@ FirmwareRunOptions parse_firmware_options(const cli::ParsedOptions& o) {
   if (seed < 0) throw cli::UsageError("hilbench firmware: --seed must be >= 0");
   f.seed = static_cast<std::uint64_t>(seed);
   if (auto v = o.find("record")) f.record = *v;
-  if (f.role == FirmwareRole::controller && f.clock == FirmwareClock::lockstep && !f.in_process) {
+  if (f.role == FirmwareRole::controller && f.clock == ClockMode::lockstep && !f.in_process) {
     // The controller's own millis() schedule is the clock of that loop; lockstep needs the device's
     // reply times in simulated time, which a pty to another process does not carry: the device must be
     // in this process, on simavr's clock.

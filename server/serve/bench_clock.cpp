@@ -1,0 +1,134 @@
+#include "bench_clock.hpp"
+
+#include <limits>
+
+#include "realtime/realtime_thread.hpp"
+#include "realtime/tx_scheduler.hpp"
+
+namespace hilbench {
+
+namespace {
+
+// The MCU engine runs loop iterations up to this far ahead of the wall clock, so that a reply's bytes
+// are scheduled well before their release (the first leaves >= 0.7 ms after a command completes).
+constexpr std::int64_t kLookaheadNs = 1'000'000;
+
+class RealClock final : public BenchClock {
+ public:
+  using BenchClock::BenchClock;
+  ~RealClock() override { RealClock::stop(); }
+
+  [[nodiscard]] bool lockstep() const override { return false; }
+  [[nodiscard]] RecordTimebase record_timebase() const override { return {epoch_ns_, epoch_ns_}; }
+
+  void start(ClockSinks sinks, bool realtime_priority) override {
+    // Only the release thread gets a real-time priority. The I/O thread stays a normal thread on
+    // purpose: the kernel work that moves bytes through the pty runs as a normal-priority kworker, and a
+    // real-time I/O thread (writing record rows, integrating the plant) would delay it (measured: the
+    // host saw replies ~70 µs later).
+    if (realtime_priority) lock_process_memory();
+    scheduler_ = std::make_unique<TxScheduler>(
+        epoch_ns_, sinks.write, [post = sinks.post, done = sinks.packet_done](const std::shared_ptr<PacketRecord>& r, std::int64_t at, bool delivered) {
+          // The release thread only hands the row over: file I/O there would delay the next byte and keep
+          // the kernel's pty delivery work (queued on this CPU) from running.
+          post([done, r, at, delivered] { done(r, at, delivered); });
+        });
+    scheduler_->start(realtime_priority);
+  }
+  void stop() override {
+    if (scheduler_) scheduler_->stop();
+  }
+
+  [[nodiscard]] BenchNs event_time(const McuEngine&, std::int64_t mono) const override { return mono - epoch_ns_; }
+  [[nodiscard]] BenchNs present(const McuEngine&) const override { return now_ns(); }
+  [[nodiscard]] BenchNs power_on_time() const override { return now_ns(); }
+
+  void receive(McuEngine& engine, std::span<const std::uint8_t> bytes, std::int64_t mono, std::int64_t delivery_latency_ns) override {
+    engine.receive(bytes, mono - epoch_ns_ - delivery_latency_ns, mono - epoch_ns_);
+  }
+
+  std::optional<BenchNs> pump(McuEngine& engine, const WireOut& wire) override {
+    engine.run_until(now_ns() + kLookaheadNs);
+    auto bytes = engine.take_scheduled();
+    wire(bytes);
+    scheduler_->push(std::move(bytes));
+    const auto next = engine.next_event_time();
+    if (!next) return std::nullopt;
+    return *next - kLookaheadNs;
+  }
+
+  void drop_after(BenchNs t) override {
+    if (scheduler_) scheduler_->drop_after(t);
+  }
+  [[nodiscard]] std::uint64_t bytes_refused() const override { return scheduler_ ? scheduler_->bytes_refused() : 0; }
+  void add_stats(nlohmann::json& j) const override {
+    if (!scheduler_) return;
+    const Quantiles l = scheduler_->lateness_us();
+    j["last_byte_lateness_us"] = {{"count", l.count}, {"p50", l.p50}, {"p99", l.p99}, {"p999", l.p999}, {"max", l.max}};
+    j["realtime_priority"] = scheduler_->realtime_granted();
+  }
+  [[nodiscard]] bool plant_follows_wall() const override { return true; }
+
+ private:
+  std::unique_ptr<TxScheduler> scheduler_;
+};
+
+class LockstepClock final : public BenchClock {
+ public:
+  using BenchClock::BenchClock;
+
+  [[nodiscard]] bool lockstep() const override { return true; }
+  // Model columns in simulated seconds; wall columns on the wall.
+  [[nodiscard]] RecordTimebase record_timebase() const override { return {epoch_ns_, 0}; }
+
+  void start(ClockSinks sinks, bool) override { sinks_ = std::move(sinks); }
+  void stop() override {}
+
+  [[nodiscard]] BenchNs event_time(const McuEngine& engine, std::int64_t) const override { return engine.lockstep_time(); }
+  [[nodiscard]] BenchNs present(const McuEngine& engine) const override { return engine.lockstep_time(); }
+  [[nodiscard]] BenchNs power_on_time() const override { return 0; }
+
+  void receive(McuEngine& engine, std::span<const std::uint8_t> bytes, std::int64_t mono, std::int64_t) override {
+    engine.receive_lockstep(bytes, mono - epoch_ns_);
+  }
+
+  std::optional<BenchNs> pump(McuEngine& engine, const WireOut& wire) override {
+    // No waiting: everything the bytes caused happens now, and its output is written at once.
+    engine.run_until(std::numeric_limits<std::int64_t>::max());
+    auto bytes = engine.take_scheduled();
+    if (bytes.empty()) return std::nullopt;
+    wire(bytes);
+    std::vector<std::uint8_t> out;
+    out.reserve(bytes.size());
+    for (const auto& b : bytes) {
+      if (!b.lost) out.push_back(b.value);
+    }
+    const std::size_t accepted = sinks_.write(out);
+    refused_ += out.size() - accepted;
+    const std::int64_t at = now_ns();
+    for (const auto& b : bytes) {
+      if (b.completes) sinks_.packet_done(b.completes, at, accepted == out.size());
+    }
+    return std::nullopt;
+  }
+
+  void drop_after(BenchNs) override {}  // nothing waits for the wire
+  [[nodiscard]] std::uint64_t bytes_refused() const override { return refused_; }
+  void add_stats(nlohmann::json&) const override {}
+  [[nodiscard]] bool plant_follows_wall() const override { return false; }
+
+ private:
+  ClockSinks sinks_;
+  std::uint64_t refused_ = 0;
+};
+
+}  // namespace
+
+std::int64_t BenchClock::now_ns() const { return monotonic_ns() - epoch_ns_; }
+
+std::unique_ptr<BenchClock> make_bench_clock(ClockMode mode, std::int64_t epoch_mono_ns) {
+  if (mode == ClockMode::lockstep) return std::make_unique<LockstepClock>(epoch_mono_ns);
+  return std::make_unique<RealClock>(epoch_mono_ns);
+}
+
+}  // namespace hilbench
