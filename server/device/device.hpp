@@ -45,7 +45,7 @@ class Device {
 
   // The settings in effect, each with its source: the line speed, the loop's poll delay, the firmware's.
   [[nodiscard]] std::vector<EffectiveSetting> settings() const;
-  // "i2c_read_us=546.3 (fixtures/devices/aeroshield.json), ...": the ready line's settings part.
+  // "i2c_read_us=546.3 (fixtures/devices/aeroshield.json), ...": the settings line serve prints after its ready line.
   [[nodiscard]] std::string settings_text() const;
   // What the dashboard draws and offers: the device's name, firmware and drawing (from its device file).
   [[nodiscard]] nlohmann::json describe() const;

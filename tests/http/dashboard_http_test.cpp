@@ -50,6 +50,20 @@ TEST_F(DashboardTest, ServesTheEmbeddedPageByteForByte) {
   EXPECT_EQ(info["mode"], "serve");
   EXPECT_EQ(info["plant"], "aeroshield");
   EXPECT_FALSE(info["token_required"].get<bool>());
+  // The page draws what the device file says, not a guess from signal names.
+  EXPECT_EQ(info["device"]["name"], "aeroshield");
+  EXPECT_EQ(info["device"]["drawing"]["kind"], "aeroshield");
+  EXPECT_EQ(info["device"]["drawing"]["angle"], "theta_rad");
+}
+
+TEST_F(DashboardTest, AFurutaSaysItIsDrawnAsOneWithItsPendulumAndArmAngles) {
+  start_dashboard({"--plant", "furuta-seed004"});
+  const auto info = nlohmann::json::parse(http_request(port_, "GET", "/info").body);
+  EXPECT_EQ(info["device"]["name"], "furuta");
+  EXPECT_EQ(info["device"]["firmware"], "encoder_motor");
+  EXPECT_EQ(info["device"]["drawing"]["kind"], "furuta");
+  EXPECT_EQ(info["device"]["drawing"]["angle"], "alpha_rad");
+  EXPECT_EQ(info["device"]["drawing"]["arm"], "theta_rad");
 }
 
 TEST_F(DashboardTest, UnknownPathsAndMethodsGetClearErrors) {

@@ -18,6 +18,7 @@
   const pending = new Map();
   let token = new URLSearchParams(location.search).get('token') || sessionStorage.getItem('hilbench-token') || '';
   let device = 'aeroshield';
+  let drawing = { kind: 'aeroshield', angle: 'theta_rad', arm: '' };
   let framesReceived = 0;
   let lastSeeks = -1;
   let propellerPhase = 0;
@@ -36,10 +37,14 @@
   }
   const tel = (frame, name) => (frame.telemetry && typeof frame.telemetry[name] === 'number' ? frame.telemetry[name] : undefined);
 
-  function deviceOf(names) {
-    if (names.includes('alpha_rad')) return 'furuta';
-    if (names.includes('tilt_rad')) return 'balboa';
-    return 'aeroshield';
+  // How to draw the device: a live server says (its device file's "dashboard" object); a replay's record
+  // does not, so its signal names decide.
+  function drawingOf(m, names) {
+    const d = m.device && m.device.drawing;
+    if (d && d.kind) return { kind: d.kind, angle: d.angle || 'theta_rad', arm: d.arm || '' };
+    if (names.includes('alpha_rad')) return { kind: 'furuta', angle: 'alpha_rad', arm: 'theta_rad' };
+    if (names.includes('tilt_rad')) return { kind: 'balboa', angle: 'tilt_rad', arm: '' };
+    return { kind: 'aeroshield', angle: 'theta_rad', arm: '' };
   }
 
   function commandOf(frame) {
@@ -59,8 +64,7 @@
 
   // The angle a class watches: the pendulum (AeroShield, Furuta) or the body tilt (Balboa), in degrees.
   function mainAngleDeg(frame) {
-    const name = device === 'furuta' ? 'alpha_rad' : device === 'balboa' ? 'tilt_rad' : 'theta_rad';
-    const v = sig(frame, name);
+    const v = sig(frame, drawing.angle);
     return v === undefined ? undefined : v * DEG;
   }
 
@@ -166,7 +170,7 @@
   function record(frame) {
     const t = frame.t_s;
     if (device === 'furuta') {
-      const a = sig(frame, 'alpha_rad'), th = sig(frame, 'theta_rad');
+      const a = sig(frame, drawing.angle), th = drawing.arm ? sig(frame, drawing.arm) : undefined;
       plots.angle.push(t, [a === undefined ? undefined : a * DEG, th === undefined ? undefined : th * DEG]);
     } else if (device === 'balboa') {
       plots.angle.push(t, [mainAngleDeg(frame)]);
@@ -194,7 +198,7 @@
   }
 
   function drawAeroShield(ctx, w, h, f, dtS) {
-    const theta = sig(f, 'theta_rad') ?? 0;
+    const theta = sig(f, drawing.angle) ?? 0;
     const motorV = sig(f, 'motor_v') ?? 0;
     const cx = w / 2, cy = h * 0.47, L = Math.min(w, h) * 0.33;
     const at = (a, r) => [cx + r * Math.sin(a), cy + r * Math.cos(a)];  // 0 hanging, positive to the right
@@ -245,7 +249,7 @@
   }
 
   function drawFuruta(ctx, w, h, f) {
-    const theta = sig(f, 'theta_rad') ?? 0, alpha = sig(f, 'alpha_rad') ?? Math.PI;
+    const theta = (drawing.arm ? sig(f, drawing.arm) : undefined) ?? 0, alpha = sig(f, drawing.angle) ?? Math.PI;
     // top view: the arm turning about the motor shaft, the pendulum's swing seen as a sideways offset
     const tx = w * 0.27, ty = h * 0.5, arm = Math.min(w * 0.22, h * 0.36), pend = arm * 0.8;
     label(ctx, 'from above', tx - 30, 22, '#667085');
@@ -269,7 +273,7 @@
   }
 
   function drawBalboa(ctx, w, h, f) {
-    const tilt = sig(f, 'tilt_rad') ?? 0;
+    const tilt = sig(f, drawing.angle) ?? 0;
     const pos = ((sig(f, 'left_pos_m') ?? 0) + (sig(f, 'right_pos_m') ?? 0)) / 2;
     const r = 30, scale = 400;  // px per metre
     const ground = h - 40;
@@ -370,7 +374,8 @@
   function onInfo(m) {
     info = m;
     const names = (m.states || m.signals || []).map((s) => s.name);
-    device = deviceOf(names);
+    drawing = drawingOf(m, names);
+    device = drawing.kind;
     document.body.dataset.device = device;
     document.body.dataset.mode = m.mode;
     setText('plant-name', m.mode === 'replay' ? `replay of ${m.file}` : m.plant);
