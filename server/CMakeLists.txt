@@ -77,9 +77,10 @@ add_library(hilbench_server OBJECT
   scenario/controllers/swingup_host.cpp
   scenario/controllers/balboa_rocky_host.cpp
   scenario/scenario_runner.cpp
-  scenario/inprocess_run.cpp
-  scenario/external_host_run.cpp
-  scenario/listening_run.cpp
+  scenario/scenario_host.cpp
+  scenario/inprocess_host.cpp
+  scenario/external_host.cpp
+  scenario/listening_host.cpp
   scenario/junit_writer.cpp
   scenario/plot_writer.cpp
   scenario/run_outputs.cpp

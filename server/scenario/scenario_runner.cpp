@@ -53,56 +53,7 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
   } catch (const ConfigError& e) {
     throw ConfigError(relabel(file + ": plant", e));
   }
-  // The controller section's own keys.
-  const std::string cw = file + ": controller";
-  if (scenario_.controller_type == "command") host_ = HostKind::external;
-  if (scenario_.controller_type == "listen") host_ = HostKind::listening;
-  const bool commands = !protocol_.command.fields().empty();
-  if (!commands && host_ != HostKind::listening) {
-    throw ConfigError(file + ": plant: protocol '" + protocol_.name + "' takes no commands: its device runs its own loop; listen to it with \"controller\": {\"type\": \"listen\"}");
-  }
-  if (host_ == HostKind::listening) {
-    reject_unknown_keys(scenario_.controller, {"type", "period_s"}, cw);
-    if (commands || !protocol_.telemetry_line) {
-      throw ConfigError(cw + ".type: listen is for a device that takes no commands and prints text lines; protocol '" + protocol_.name +
-                        "' takes commands: drive it with a controller");
-    }
-  } else if (host_ == HostKind::external) {
-    reject_unknown_keys(scenario_.controller, {"type", "period_s", "argv", "timeout_s"}, cw);
-    const auto it = scenario_.controller.find("argv");
-    if (it == scenario_.controller.end() || !it->is_array() || it->empty()) throw ConfigError(cw + ".argv: expected a non-empty array of strings");
-    for (std::size_t i = 0; i < it->size(); ++i) {
-      if (!(*it)[i].is_string()) throw ConfigError(cw + ".argv[" + std::to_string(i) + "]: expected a string");
-      argv_.push_back((*it)[i].get<std::string>());
-    }
-    host_timeout_s_ = finite_or(scenario_.controller, "timeout_s", host_timeout_s_, cw);
-  } else {
-    const RegisteredController* type = ControllerRegistry::instance().find(scenario_.controller_type);
-    if (type == nullptr) {
-      throw ConfigError(cw + ".type: unknown controller '" + scenario_.controller_type + "' (known: command, listen, " + ControllerRegistry::instance().known() + ")");
-    }
-    const std::size_t fields = protocol_.command.fields().size();
-    if (type->command_fields != 0 && type->command_fields != fields) {
-      const std::string names = join(protocol_.command.fields(), [](const auto& f) { return f.name; });
-      throw ConfigError(cw + ".type: '" + scenario_.controller_type + "' drives " + std::to_string(type->command_fields) +
-                        " command field" + (type->command_fields == 1 ? "" : "s") + "; protocol '" + protocol_.name + "' takes " +
-                        std::to_string(fields) + " (" + names + ")");
-    }
-    std::set<std::string> keys = type->keys;
-    keys.insert({"type", "period_s", "measure"});
-    reject_unknown_keys(scenario_.controller, keys, cw);
-    measurements_ = std::make_unique<Measurements>(measure_spec(scenario_.controller, protocol_.name, cw), protocol_.telemetry,
-                                                   scenario_.period_s, cw + ".measure");
-    const ControllerContext ctx{scenario_, scenario_.controller, cw, *measurements_, protocol_.command,
-                                [](const std::string& name) { return load_plant(name); }};
-    try {
-      controller_ = type->create(ctx);
-    } catch (const ConfigError&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw ConfigError(relabel(cw, e));
-    }
-  }
+  host_ = make_scenario_host(scenario_, protocol_);
 
   // A dry session: the overrides and every event go through the control handler in order, so a bad
   // request fails now, with the live handler's own message, instead of halfway through the run.
@@ -136,11 +87,17 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
 
 ScenarioRunner::~ScenarioRunner() = default;
 
-void ScenarioRunner::start_session(ServeOptions options, std::unique_ptr<SerialTransport> transport) {
+ServeSession& ScenarioRunner::start_session(ServeOptions options, std::unique_ptr<SerialTransport> transport) {
   session_ = std::make_unique<ServeSession>(io_, options, std::move(transport));
   apply_state(scenario_.boot_state);  // before the MCU boots (and zeroes or calibrates its sensors)
   (void)session_->start();
   if (scenario_.overrides.contains("params")) (void)session_->control({{"cmd", "set"}, {"params", scenario_.overrides.at("params")}});
+  return *session_;
+}
+
+void ScenarioRunner::begin_at_zero() {
+  plant_t0_ = session_->plant().time();
+  apply_state(scenario_.initial);
 }
 
 ServeOptions ScenarioRunner::serve_options() const {
@@ -195,9 +152,9 @@ void ScenarioRunner::build_catalog(const nlohmann::json& stats) {
     if (!catalog_.has(name)) catalog_.add_alias(name, catalog_.resolve("telemetry." + name, ""));
   }
   col_extra_ = trace_.columns().size();
-  if (controller_) {
-    for (const auto& c : controller_->columns()) catalog_.add_column(c.name, trace_.add_column(c.name, c.unit), c.unit);
-    extra_values_.assign(controller_->columns().size(), kNaN);
+  if (HostController* controller = host_->controller()) {
+    for (const auto& c : controller->columns()) catalog_.add_column(c.name, trace_.add_column(c.name, c.unit), c.unit);
+    extra_values_.assign(controller->columns().size(), kNaN);
   }
   for (const auto& [key, value] : stats.items()) {
     if (value.is_number() || value.is_boolean()) catalog_.add_counter(key);
@@ -208,12 +165,7 @@ void ScenarioRunner::build_catalog(const nlohmann::json& stats) {
     if (guards[i].name.rfind("impact", 0) == 0) guard_impacts_.push_back(i);
   }
   if (!guard_impacts_.empty()) catalog_.add_counter("stopper_contacts");
-  if (host_ == HostKind::listening) {
-    catalog_.add_counter("telemetry_lines");
-    catalog_.add_counter("other_lines");
-  } else {
-    catalog_.add_counter(host_ == HostKind::external ? "host_exit_code" : "host_bad_replies");
-  }
+  for (const std::string& name : host_->counter_names()) catalog_.add_counter(name);
 }
 
 void ScenarioRunner::check_signals() {
@@ -279,14 +231,7 @@ std::map<std::string, double> ScenarioRunner::counters() {
   for (std::size_t i = 0; i < guards.size(); ++i) out["events." + guards[i].name] = static_cast<double>(plant.event_counts()[i]);
   for (const std::size_t i : guard_impacts_) impacts += static_cast<double>(plant.event_counts()[i]);
   if (!guard_impacts_.empty()) out["stopper_contacts"] = impacts;
-  if (host_ == HostKind::listening) {
-    out["telemetry_lines"] = static_cast<double>(telemetry_lines_);
-    out["other_lines"] = static_cast<double>(other_lines_);
-  } else if (host_ == HostKind::external) {
-    out["host_exit_code"] = host_exit_code_ ? *host_exit_code_ : kNaN;
-  } else {
-    out["host_bad_replies"] = static_cast<double>(host_bad_replies_);
-  }
+  host_->add_counters(out);
   return out;
 }
 
@@ -322,7 +267,7 @@ void ScenarioRunner::record_row(double t, const PacketBuffer* telemetry, const P
   if (line != nullptr) {
     for (std::size_t i = 0; i < line->layout().fields().size(); ++i) trace_.set(col_telemetry_ + i, line->get_number(i));
   }
-  if (controller_ && command != nullptr) controller_->values(extra_values_);
+  if (HostController* controller = host_->controller(); controller != nullptr && command != nullptr) controller->values(extra_values_);
   for (std::size_t i = 0; i < extra_values_.size(); ++i) trace_.set(col_extra_ + i, extra_values_[i]);
   take_checkpoints(t, false);
 }
@@ -362,9 +307,7 @@ RunResult ScenarioRunner::run() {
   result.file = scenario_.file;
   result.seed = seed_;
   trace_.reserve_rows(static_cast<std::size_t>(scenario_.duration_s / scenario_.period_s) + 2);
-  if (host_ == HostKind::external) run_external(result);
-  else if (host_ == HostKind::listening) run_listening(result);
-  else run_in_process(result);
+  host_->run(*this, result);
   take_checkpoints(trace_.rows() > 0 ? trace_.t(trace_.rows() - 1) : 0.0, true);
   result.counters = session_->stats_json();
   const IntegratorStats integration = session_->plant().integrator_stats();

@@ -1,10 +1,7 @@
 #pragma once
 // Runs one scenario against the device session (ServeSession: plant, MCU engine, faults, control
-// handler), exactly as `hilbench serve` would serve it, in lockstep:
-//   - in-process controllers talk bytes over a MemoryTransport (inprocess_run.cpp);
-//   - an external host ("type": "command") runs as a child process on a real pty (external_host_run.cpp);
-//   - a listening host ("type": "listen") for a device that takes no commands and runs its own loop (the
-//     Balboa report's sketch): it parses the text lines the device prints (listening_run.cpp).
+// handler), exactly as `hilbench serve` would serve it, in lockstep, with the scenario's host
+// (scenario_host.hpp: an in-process controller, an external program on a pty, or a listener).
 // Everything is checked when the runner is built (plant, overrides, events against a dry session,
 // signals, controller), so a bad file fails before the run starts. Events go through
 // ServeSession::control(), the control channel's own handler.
@@ -24,6 +21,7 @@
 
 #include "host_controller.hpp"
 #include "measurements.hpp"
+#include "scenario_host.hpp"
 #include "metrics.hpp"
 #include "protocol/text_line_layout.hpp"
 #include "scenario_file.hpp"
@@ -52,7 +50,7 @@ struct RunResult {
   [[nodiscard]] nlohmann::json to_json() const;
 };
 
-class ScenarioRunner {
+class ScenarioRunner final : private RunServices {
  public:
   // Validates everything; ConfigError "FILE: PATH: ..." on the first problem.
   ScenarioRunner(Scenario scenario, RunOptions options);
@@ -61,25 +59,26 @@ class ScenarioRunner {
   // Runs and judges; std::runtime_error if the scenario could not run (a host that died, I/O).
   RunResult run();
   [[nodiscard]] const Trace& trace() const { return trace_; }
-  [[nodiscard]] const Scenario& scenario() const { return scenario_; }
+  [[nodiscard]] const Scenario& scenario() const override { return scenario_; }
 
  private:
+  // RunServices: what the host drives (scenario_host.hpp).
+  [[nodiscard]] const ProtocolSpec& protocol() const override { return protocol_; }
+  [[nodiscard]] const std::filesystem::path& out_dir() const override { return options_.out_dir; }
+  [[nodiscard]] boost::asio::io_context& io() override { return io_; }
+  [[nodiscard]] ServeOptions serve_options() const override;
+  ServeSession& start_session(ServeOptions options, std::unique_ptr<SerialTransport> transport) override;
+  [[nodiscard]] ServeSession& session() override { return *session_; }
+  void begin_at_zero() override;
+  void record_row(double t, const PacketBuffer* telemetry, const PacketBuffer* command, const TextLine* line = nullptr) override;
+  void fire_events(double t, RunResult& result) override;
+  [[nodiscard]] bool events_pending() const override { return next_event_ < scenario_.events.size(); }
+
   void build_catalog(const nlohmann::json& stats);
   void check_signals();
-  [[nodiscard]] ServeOptions serve_options() const;
-  // The device session for the run (a null transport: serve's own, from the options), with the boot
-  // state applied before the MCU boots and the parameter overrides after.
-  void start_session(ServeOptions options, std::unique_ptr<SerialTransport> transport);
-  // telemetry: the latest good packet (nullptr: none this sample); command: what the host sent (nullptr: nothing yet).
-  void record_row(double t, const PacketBuffer* telemetry, const PacketBuffer* command, const TextLine* line = nullptr);
-  void fire_events(double t, RunResult& result);
   void take_checkpoints(double t, bool final);
   [[nodiscard]] std::map<std::string, double> counters();
   void apply_state(const std::map<std::string, double>& values);
-  void apply_initial_state() { apply_state(scenario_.initial); }
-  void run_in_process(RunResult& result);
-  void run_external(RunResult& result);
-  void run_listening(RunResult& result);
   void judge(RunResult& result);
 
   Scenario scenario_;
@@ -87,15 +86,10 @@ class ScenarioRunner {
   std::uint64_t seed_;
   PlantDefinition nominal_;  // the plant file as loaded (signal names, designs)
   ProtocolSpec protocol_;
-  enum class HostKind { in_process, external, listening };
-  HostKind host_ = HostKind::in_process;
-  std::vector<std::string> argv_;
-  double host_timeout_s_ = 120.0;
+  std::unique_ptr<ScenarioHost> host_;
 
   boost::asio::io_context io_;
   std::unique_ptr<ServeSession> session_;
-  std::unique_ptr<Measurements> measurements_;
-  std::unique_ptr<HostController> controller_;
 
   Trace trace_;
   SignalCatalog catalog_;
@@ -106,9 +100,6 @@ class ScenarioRunner {
   std::vector<double> checkpoints_;  // sorted counter snapshot instants still to take
   std::size_t next_event_ = 0;
   double plant_t0_ = 0.0;
-  std::uint64_t host_bad_replies_ = 0;
-  std::uint64_t telemetry_lines_ = 0, other_lines_ = 0;  // a listening host's parsed and other lines
-  std::optional<int> host_exit_code_;
   std::vector<std::size_t> guard_impacts_;
 };
 

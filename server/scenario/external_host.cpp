@@ -17,12 +17,16 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include <boost/asio/steady_timer.hpp>
 #include <functional>
 
+#include "core/config_error.hpp"
+#include "core/json_reader.hpp"
+#include "scenario_host.hpp"
 #include "scenario_runner.hpp"
 
 extern char** environ;
@@ -93,29 +97,58 @@ class Child {
   std::optional<int> status_;
 };
 
+class ExternalHost final : public ScenarioHost {
+ public:
+  ExternalHost(const Scenario& scenario, const ProtocolSpec&) {
+    const std::string cw = scenario.file.string() + ": controller";
+    reject_unknown_keys(scenario.controller, {"type", "period_s", "argv", "timeout_s"}, cw);
+    const auto it = scenario.controller.find("argv");
+    if (it == scenario.controller.end() || !it->is_array() || it->empty()) throw ConfigError(cw + ".argv: expected a non-empty array of strings");
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      if (!(*it)[i].is_string()) throw ConfigError(cw + ".argv[" + std::to_string(i) + "]: expected a string");
+      argv_.push_back((*it)[i].get<std::string>());
+    }
+    timeout_s_ = finite_or(scenario.controller, "timeout_s", timeout_s_, cw);
+  }
+
+  [[nodiscard]] std::vector<std::string> counter_names() const override { return {"host_exit_code"}; }
+  void add_counters(std::map<std::string, double>& out) const override {
+    out["host_exit_code"] = exit_code_ ? *exit_code_ : std::numeric_limits<double>::quiet_NaN();
+  }
+  void run(RunServices& services, RunResult& result) override;
+
+ private:
+  std::vector<std::string> argv_;
+  double timeout_s_ = 120.0;
+  std::optional<int> exit_code_;
+};
+
 }  // namespace
 
-void ScenarioRunner::run_external(RunResult& result) {
+void ExternalHost::run(RunServices& services, RunResult& result) {
+  const Scenario& scenario = services.scenario();
+  const ProtocolSpec& protocol = services.protocol();
   ScratchDir scratch;
-  if (options_.out_dir.empty()) {
+  if (services.out_dir().empty()) {
     char tmpl[] = "/tmp/hilbench-run-XXXXXX";
     if (::mkdtemp(tmpl) == nullptr) throw std::runtime_error("cannot create a scratch folder in /tmp");
     scratch.path = tmpl;
     scratch.owned = true;
   } else {
-    scratch.path = options_.out_dir;
+    scratch.path = services.out_dir();
   }
-  ServeOptions o = serve_options();
+  ServeOptions o = services.serve_options();
   o.link = (scratch.path / "host.tty").string();
-  start_session(o, nullptr);
+  ServeSession& session = services.start_session(o, nullptr);
+  boost::asio::io_context& io = services.io();
 
   std::ostringstream ts;
   ts.precision(12);
-  ts << scenario_.period_s;
+  ts << scenario.period_s;
   std::ostringstream duration;
   duration.precision(12);
-  duration << scenario_.duration_s;
-  const auto samples = static_cast<long long>(std::llround(scenario_.duration_s / scenario_.period_s));
+  duration << scenario.duration_s;
+  const auto samples = static_cast<long long>(std::llround(scenario.duration_s / scenario.period_s));
   std::vector<std::string> argv;
   for (const auto& a : argv_) {
     std::string s = replace_all(a, "{link}", o.link);
@@ -130,23 +163,23 @@ void ScenarioRunner::run_external(RunResult& result) {
   const std::filesystem::path log = scratch.path / "host.log";
   Child child(argv, log);
 
-  PacketBuffer telemetry(protocol_.telemetry);
-  PacketBuffer command(protocol_.command);
+  PacketBuffer telemetry(protocol.telemetry);
+  PacketBuffer command(protocol.command);
   const auto begin = std::chrono::steady_clock::now();
-  const auto deadline = begin + std::chrono::duration<double>(host_timeout_s_);
+  const auto deadline = begin + std::chrono::duration<double>(timeout_s_);
   // The open is handled once the host has settled in open() (ServeSession::on_opened: pyserial flushes
   // its input at the end of open(), which would lose an instant lockstep banner).
   std::chrono::steady_clock::time_point loop_start{};
   bool booted = false;
   std::uint64_t seen_commands = 0;
-  const double end_t = static_cast<double>(samples) * scenario_.period_s;
+  const double end_t = static_cast<double>(samples) * scenario.period_s;
   double t = -1.0;
   const auto host_failed = [&](const std::string& what) {
     return std::runtime_error("the host " + what + "; its output (" + log.string() + "):\n" + tail(log));
   };
   // A ticking timer wakes run_one() so that a host that exits or hangs is noticed; run_one() itself
   // returns as soon as the host's bytes have been handled (run_one_for() cost ~1 ms per command here).
-  boost::asio::steady_timer tick(io_);
+  boost::asio::steady_timer tick(io);
   std::function<void(const boost::system::error_code&)> rearm = [&](const boost::system::error_code& ec) {
     if (ec) return;
     tick.expires_after(std::chrono::milliseconds(20));
@@ -154,45 +187,44 @@ void ScenarioRunner::run_external(RunResult& result) {
   };
   rearm({});
   while (t + 1e-9 < end_t) {
-    if (std::chrono::steady_clock::now() > deadline) throw host_failed("did not finish within controller.timeout_s " + std::to_string(host_timeout_s_) + " s");
-    io_.run_one();
+    if (std::chrono::steady_clock::now() > deadline) throw host_failed("did not finish within controller.timeout_s " + std::to_string(timeout_s_) + " s");
+    io.run_one();
     if (const auto code = child.poll()) {
-      host_exit_code_ = code;
-      io_.poll();  // its last command, if it wrote one before exiting
+      exit_code_ = code;
+      io.poll();  // its last command, if it wrote one before exiting
     }
-    const McuEngine& engine = session_->engine();
+    const McuEngine& engine = session.engine();
     if (!booted) {
-      if (session_->packets_sent() == 0) {
-        if (host_exit_code_) throw host_failed("exited with code " + std::to_string(*host_exit_code_) + " before opening the port");
+      if (session.packets_sent() == 0) {
+        if (exit_code_) throw host_failed("exited with code " + std::to_string(*exit_code_) + " before opening the port");
         continue;
       }
       booted = true;
       loop_start = std::chrono::steady_clock::now();
-      plant_t0_ = session_->plant().time();
       seen_commands = engine.counters().commands;
-      apply_initial_state();
+      services.begin_at_zero();
       telemetry.assign(engine.last_telemetry());
-      record_row(0.0, &telemetry, nullptr);
+      services.record_row(0.0, &telemetry, nullptr);
       t = 0.0;
-      fire_events(0.0, result);
+      services.fire_events(0.0, result);
       continue;
     }
     const std::uint64_t commands = engine.counters().commands;
     if (commands != seen_commands) {
-      const double k = static_cast<double>(commands - seen_commands) + std::round(t / scenario_.period_s);
+      const double k = static_cast<double>(commands - seen_commands) + std::round(t / scenario.period_s);
       seen_commands = commands;
-      t = k * scenario_.period_s;
+      t = k * scenario.period_s;
       const auto last = engine.last_command();
       const bool sent = last.size() == command.size();
       if (sent) command.assign(last);
       const bool have = engine.last_telemetry().size() == telemetry.size();
       if (have) telemetry.assign(engine.last_telemetry());
-      record_row(t, have ? &telemetry : nullptr, sent ? &command : nullptr);
-      fire_events(t, result);
+      services.record_row(t, have ? &telemetry : nullptr, sent ? &command : nullptr);
+      services.fire_events(t, result);
       continue;
     }
-    if (host_exit_code_) {
-      throw host_failed("exited with code " + std::to_string(*host_exit_code_) + " at t = " + std::to_string(t) + " s, before the run's end (" +
+    if (exit_code_) {
+      throw host_failed("exited with code " + std::to_string(*exit_code_) + " at t = " + std::to_string(t) + " s, before the run's end (" +
                         duration.str() + " s)");
     }
   }
@@ -200,9 +232,13 @@ void ScenarioRunner::run_external(RunResult& result) {
   tick.cancel();
   // The host may finish by itself (a last motor-off command, its summary); it is served meanwhile.
   const auto grace = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!child.poll() && std::chrono::steady_clock::now() < grace) io_.run_one_for(std::chrono::milliseconds(20));
+  while (!child.poll() && std::chrono::steady_clock::now() < grace) io.run_one_for(std::chrono::milliseconds(20));
   child.terminate();
-  host_exit_code_ = child.poll();
+  exit_code_ = child.poll();
+}
+
+std::unique_ptr<ScenarioHost> make_external_host(const Scenario& scenario, const ProtocolSpec& protocol) {
+  return std::make_unique<ExternalHost>(scenario, protocol);
 }
 
 }  // namespace hilbench::scenario
