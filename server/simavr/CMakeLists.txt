@@ -18,6 +18,7 @@ add_library(hilbench_firmware OBJECT
   inprocess_device.cpp
   uart_frame_timing.cpp
   aeroshield_board.cpp
+  simulation_pacer.cpp
   firmware_runner.cpp
   firmware_command.cpp  # the subcommand exists only where simavr does
 )

@@ -3,13 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <deque>
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 #include <thread>
@@ -19,6 +17,9 @@
 #include <boost/asio/signal_set.hpp>
 
 #include "avr_machine.hpp"
+#include "exchange_timer.hpp"
+#include "host_events.hpp"
+#include "simulation_pacer.hpp"
 #include "core/config_error.hpp"
 #include "device/device_spec.hpp"
 #include "inprocess_device.hpp"
@@ -32,53 +33,24 @@ namespace hilbench {
 
 namespace {
 
-constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+constexpr std::int64_t kNever = SimulationPacer::kNever;
 constexpr std::int64_t kChunkNs = 1'000'000;  // at most 1 ms simulated between looks at the host
 constexpr std::int64_t kXoffRetryNs = 4'000;   // UART FIFO full: look again after this much simulated time
-constexpr std::int64_t kMaxLagNs = 5'000'000;  // real clock: how far the simulation may trail the wall
 
 std::int64_t ns(double seconds) { return static_cast<std::int64_t>(seconds * 1e9); }
 
-// What the transport's (io_context) thread hands to the simulation thread.
-struct HostEvent {
-  enum class Kind { opened, closed, bytes } kind = Kind::bytes;
-  std::int64_t mono_ns = 0;
-  std::vector<std::uint8_t> bytes;
-};
-
-class HostEvents {
- public:
-  void push(HostEvent e) {
-    {
-      std::lock_guard lock(mutex_);
-      events_.push_back(std::move(e));
-    }
-    cv_.notify_one();
-  }
-  void wake() { cv_.notify_one(); }
-  // Returns at once if events are waiting, else waits until one arrives or `deadline` (monotonic ns).
-  std::deque<HostEvent> take(std::int64_t deadline_mono_ns, const std::atomic<bool>& stop) {
-    std::unique_lock lock(mutex_);
-    if (events_.empty() && deadline_mono_ns > monotonic_ns()) {
-      const auto wait = std::chrono::nanoseconds(std::min<std::int64_t>(deadline_mono_ns - monotonic_ns(), 50'000'000));
-      cv_.wait_for(lock, wait, [&] { return !events_.empty() || stop.load(); });
-    }
-    std::deque<HostEvent> out;
-    out.swap(events_);
-    return out;
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<HostEvent> events_;
-};
-
+// The firmware, its machine and UART bridge, the board and plant (device role) or the in-process device
+// (controller role), run on one thread; the pacer decides how far each step runs, the exchange timer
+// measures the device role's cycle.
 class Simulation {
  public:
   // `transport`: the firmware's UART0 on a pty or tty; null with an in-process device (role controller).
   Simulation(const FirmwareRunOptions& options, const AvrImage& image, SerialTransport* transport)
-      : options_(options), transport_(transport), machine_(image, options.mcu, options.frequency_hz), uart_(machine_.avr()) {
+      : options_(options),
+        transport_(transport),
+        machine_(image, options.mcu, options.frequency_hz),
+        uart_(machine_.avr()),
+        pacer_(options.clock, options.ts_s, options.group_bytes) {
     uart_.set_clock([this] { return machine_.now_ns(); });
     if (options.in_process) {
       device_ = std::make_unique<InProcessDevice>(
@@ -96,6 +68,7 @@ class Simulation {
       plant_ = std::make_unique<PlantSimulator>(std::move(spec.plant.model), spec.plant.integrator);
       plant_->reset(0.0);
       board_ = board->create(machine_, *plant_, spec);
+      exchanges_.emplace(options.group_bytes);
       if (options.potentiometer_percent && !board_->set_board_input("pot", *options.potentiometer_percent)) {
         throw ConfigError("--pot: the " + spec.device + " board has no potentiometer");
       }
@@ -106,14 +79,14 @@ class Simulation {
   HostEvents& events() { return events_; }
 
   void run(const std::atomic<bool>& stop) {
-    epoch_ = monotonic_ns();
-    started_ = epoch_;
+    pacer_.start();
+    started_ = monotonic_ns();
     const std::int64_t stop_at = options_.stop_after_s ? ns(*options_.stop_after_s) : kNever;
     while (!stop.load()) {
       std::int64_t now = machine_.now_ns();
       if (now >= stop_at) break;
       // Lockstep with the device in process: both boards run on simavr's clock, freely.
-      std::int64_t horizon = options_.clock == ClockMode::real ? wall_horizon(now) : device_ ? kNever : lockstep_horizon();
+      std::int64_t horizon = pacer_.horizon(now, device_ != nullptr);
       if (awaiting_host_) horizon = now;
       horizon = std::min({horizon, stop_at, now + kChunkNs});
       const std::int64_t due = uart_.feed(now);
@@ -131,11 +104,10 @@ class Simulation {
       }
       flush_tx();
       // Nothing to simulate yet: real clock, the wall has to catch up; lockstep, the host has to write.
-      const std::int64_t wake = options_.clock == ClockMode::real ? epoch_ + now : monotonic_ns() + 50'000'000;
-      handle(events_.take(wake, stop));
+      handle(events_.take(pacer_.wake_at(now), stop));
     }
     flush_tx();
-    finish_exchange();
+    if (exchanges_) exchanges_->finish(uart_.frame_ns());
     wall_end_ = monotonic_ns();
   }
 
@@ -149,15 +121,9 @@ class Simulation {
                         {"resets", resets_},
                         {"uart_rx_bytes", uart_.rx_bytes()},
                         {"uart_tx_bytes", uart_.tx_bytes()},
-                        {"tx_refused_by_host", tx_refused_},
-                        {"max_lag_ms", static_cast<double>(max_lag_ns_) * 1e-6},
-                        {"slipped_ms", static_cast<double>(slipped_ns_) * 1e-6}};
-    if (exchanges_ > 0) {
-      j["exchanges"] = exchanges_;
-      j["exchange_us_mean"] = exchange_us_sum_ / static_cast<double>(exchanges_);
-      j["exchange_us_min"] = exchange_us_min_;
-      j["exchange_us_max"] = exchange_us_max_;
-    }
+                        {"tx_refused_by_host", tx_refused_}};
+    pacer_.add_stats(j);
+    if (exchanges_) exchanges_->add_stats(j);
     if (device_) j["device"] = device_->stats();
     if (board_) {
       j["uart_baud"] = uart_.baud();
@@ -185,41 +151,8 @@ class Simulation {
     uart_.after_reset();
     reset_at_ = machine_.now_ns();
     machine_.hold(ns(options_.bootloader_ms * 1e-3));
-    origin_ = -1;
-    host_bytes_ = 0;
-    host_bytes_total_ = 0;
-    group_start_ns_ = -1;
-    next_slot_free_ = 0;
-  }
-
-  // Real clock: up to the wall. A simulation that fell behind (a loaded machine) does not race to catch
-  // up, which would compress the firmware's own schedule (a controller's 20 ms loop would run every few
-  // ms of wall time): beyond kMaxLagNs the clock slips, so simulated time runs slow, never fast.
-  std::int64_t wall_horizon(std::int64_t now) {
-    const std::int64_t lag = monotonic_ns() - epoch_ - now;
-    max_lag_ns_ = std::max(max_lag_ns_, lag);
-    if (lag > kMaxLagNs) {
-      epoch_ += lag - kMaxLagNs;
-      slipped_ns_ += lag - kMaxLagNs;
-      if (slipped_ns_ > 200'000'000 && !lag_warned_) {
-        lag_warned_ = true;
-        std::cerr << "hilbench firmware: warning: simavr is slower than real time on this machine; the simulation has "
-                     "slipped "
-                  << slipped_ns_ / 1'000'000 << " ms behind the wall clock so far (its time runs slow)\n";
-      }
-    }
-    return monotonic_ns() - epoch_;
-  }
-
-  // Lockstep: free up to the next host group's start; before the firmware has said anything since
-  // reset, free (the watchdog bounds it).
-  [[nodiscard]] std::int64_t lockstep_horizon() const {
-    if (origin_ < 0) return kNever;
-    return slot_start(host_bytes_);
-  }
-  [[nodiscard]] std::int64_t slot_start(std::uint64_t byte_index) const {
-    const auto group = static_cast<std::int64_t>(byte_index / std::max<std::size_t>(options_.group_bytes, 1));
-    return origin_ + (group + 1) * ns(options_.ts_s);
+    pacer_.after_reset();
+    if (exchanges_) exchanges_->after_reset();
   }
 
   void check_watchdog(std::int64_t now) {
@@ -245,29 +178,11 @@ class Simulation {
     }
   }
 
-  // Host command start (its first byte entering the wire) to the end of the firmware's last byte
-  // before the next command: the seed's "full cycle". Needs the UART speed, so the device role only.
-  void finish_exchange() {
-    if (group_start_ns_ < 0 || last_tx_ns_ < group_start_ns_ || !board_) return;
-    const double us = static_cast<double>(last_tx_ns_ + uart_.frame_ns() - group_start_ns_) * 1e-3;
-    exchange_us_min_ = exchanges_ == 0 ? us : std::min(exchange_us_min_, us);
-    exchange_us_max_ = exchanges_ == 0 ? us : std::max(exchange_us_max_, us);
-    exchange_us_sum_ += us;
-    ++exchanges_;
-    group_start_ns_ = -1;
-  }
-
-  void note_host_byte(std::int64_t t) {
-    if (host_bytes_total_++ % std::max<std::size_t>(options_.group_bytes, 1) != 0) return;
-    finish_exchange();
-    group_start_ns_ = t;
-  }
-
   void flush_tx() {
     const auto tx = uart_.take_tx();
     if (tx.empty()) return;
-    last_tx_ns_ = tx.back().t_ns;
-    if (origin_ < 0) origin_ = tx.front().t_ns;
+    pacer_.firmware_sent(tx.front().t_ns);
+    if (exchanges_) exchanges_->firmware_sent(tx.back().t_ns);
     if (device_) {
       send_to_device(tx);
       return;
@@ -327,30 +242,13 @@ class Simulation {
           break;
         case HostEvent::Kind::bytes:
           for (const std::uint8_t b : e.bytes) {
-            const std::int64_t t = arrival(e.mono_ns);
-            note_host_byte(t);
+            const std::int64_t t = pacer_.arrival(machine_.now_ns());
+            if (exchanges_) exchanges_->host_byte(t, uart_.frame_ns());
             uart_.push_rx(b, t);
           }
           break;
       }
     }
-  }
-
-  // The simulated instant a host byte enters the UART receiver.
-  std::int64_t arrival(std::int64_t mono_ns) {
-    const std::int64_t now = machine_.now_ns();
-    // Real clock: the simulation never runs ahead of the wall, so "now" is at most one chunk behind
-    // when the byte was read; when a loaded machine makes it fall further behind, the byte still goes
-    // in at once (a late simulation must not also delay the host's bytes by its lag).
-    (void)mono_ns;
-    if (options_.clock == ClockMode::real) return now;
-    if (origin_ < 0) return now;  // still booting: the bytes meet a UART that is not listening yet
-    // Grouped by count, so the same byte stream always gets the same times however the OS chunks it;
-    // simavr then spaces a group's bytes at the firmware's baud rate.
-    const std::int64_t t = std::max({now, slot_start(host_bytes_), next_slot_free_});
-    ++host_bytes_;
-    next_slot_free_ = t;
-    return t;
   }
 
   const FirmwareRunOptions& options_;
@@ -361,25 +259,15 @@ class Simulation {
   std::unique_ptr<SimavrBoard> board_;
   std::unique_ptr<InProcessDevice> device_;
   HostEvents events_;
+  SimulationPacer pacer_;
+  std::optional<ExchangeTimer> exchanges_;  // device role
 
-  std::int64_t epoch_ = 0;    // real clock: wall time at simulated time 0 (moves when the clock slips)
   std::int64_t started_ = 0;
   std::int64_t wall_end_ = 0;
   std::int64_t reset_at_ = 0;
-  std::int64_t origin_ = -1;        // lockstep: the firmware's first UART byte since reset
-  std::uint64_t host_bytes_ = 0;    // lockstep: host bytes since then
-  std::int64_t next_slot_free_ = 0;
   std::uint64_t resets_ = 0;
   std::uint64_t tx_refused_ = 0;
-  std::int64_t max_lag_ns_ = 0;
-  bool lag_warned_ = false;
   bool awaiting_host_ = false;
-  std::int64_t slipped_ns_ = 0;  // real clock: wall time the simulation could not keep up with
-  std::uint64_t host_bytes_total_ = 0;  // since reset, for the exchange timing
-  std::int64_t group_start_ns_ = -1;
-  std::int64_t last_tx_ns_ = -1;
-  std::uint64_t exchanges_ = 0;
-  double exchange_us_sum_ = 0, exchange_us_min_ = 0, exchange_us_max_ = 0;
 };
 
 std::string describe_clock(const FirmwareRunOptions& o) {
