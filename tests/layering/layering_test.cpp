@@ -27,6 +27,26 @@ const std::map<std::string, std::set<std::string>> kAllowed{
     {"clients", {"core", "control_math", "protocol"}},
 };
 
+// Inside server/: what each sub-folder may include besides the layers below the server (and itself). The
+// data flows one way: a transport carries bytes to the MCU emulation, which drives the plant; a firmware
+// emulation never sees a transport, the engine never sees a session. Lowest first.
+const std::map<std::string, std::set<std::string>> kServerAllowed{
+    {"util", {}},
+    {"cli", {}},
+    {"faults", {}},
+    {"mcu", {"faults", "util"}},                 // the engine: firmware loop, UART timing, packet record
+    {"realtime", {"mcu", "util"}},               // the release thread and its clock
+    {"transport", {"realtime"}},                 // pty, tty, TCP, in-memory
+    {"device", {"faults", "mcu"}},               // DeviceSpec and the one builder
+    {"emulated", {"device", "faults", "mcu"}},   // the protocol-level firmwares (one per kind)
+    {"control", {"transport"}},                  // the NDJSON control channel's socket
+    {"http", {"transport", "util"}},             // the dashboard's server
+    {"serve", {"control", "device", "faults", "http", "mcu", "realtime", "transport", "util"}},
+    {"scenario", {"serve", "device", "faults", "mcu", "transport", "util"}},
+    {"simavr", {"cli", "device", "emulated", "faults", "mcu", "realtime", "transport", "util"}},
+    {"commands", {"cli", "control", "device", "emulated", "faults", "http", "mcu", "realtime", "scenario", "serve", "simavr", "transport", "util"}},
+};
+
 // The directories an include is looked up in, after the including file's own: the targets' include paths.
 const std::vector<fs::path> kIncludeRoots{kRoot, kRoot / "server", kRoot / "clients" / "cpp", kRoot / "tests"};
 
@@ -103,6 +123,28 @@ TEST(Layering, ClientsNeverIncludeTheServerAndTheServerNeverIncludesClients) {
       EXPECT_NE(top_folder(inc.target), other) << inc.file.string() << ":" << inc.line << ": includes " << inc.target.string();
     }
   }
+}
+
+TEST(Layering, InsideTheServerEachFolderIncludesOnlyTheFoldersBelowIt) {
+  for (const auto& entry : fs::directory_iterator(kRoot / "server")) {
+    if (!entry.is_directory()) continue;
+    EXPECT_TRUE(kServerAllowed.contains(entry.path().filename().string()))
+        << "server/" << entry.path().filename().string() << "/ is not in the layering table: place it (kServerAllowed)";
+  }
+  std::size_t checked = 0;
+  for (const Include& inc : includes_under("server")) {
+    if (inc.target.empty() || top_folder(inc.target) != "server") continue;
+    const auto from = std::next(inc.file.begin()), to = std::next(inc.target.begin());
+    if (std::next(from) == inc.file.end() || std::next(to) == inc.target.end()) continue;  // server/main.cpp, server/*.hpp
+    const std::string from_folder = from->string(), to_folder = to->string();
+    if (from_folder == to_folder) continue;
+    ++checked;
+    const auto rule = kServerAllowed.find(from_folder);
+    EXPECT_TRUE(rule != kServerAllowed.end() && rule->second.contains(to_folder))
+        << inc.file.string() << ":" << inc.line << ": server/" << from_folder << "/ includes " << inc.target.string() << " (server/"
+        << to_folder << "/), which is not below it";
+  }
+  EXPECT_GT(checked, 50u) << "the scan found few cross-folder includes in server/";
 }
 
 }  // namespace
