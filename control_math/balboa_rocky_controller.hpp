@@ -1,5 +1,5 @@
 #pragma once
-// The report's balancing sketch (reference/seed_002.md §5, §8.3-8.4), the part after the sensors:
+// The report's balancing sketch (docs/reference/seed_002.md §5, §8.3-8.4), the part after the sensors:
 // angle pre-processing with the del_theta drift filter, the 0.3 s start dwell, GetMotorAndAngle-
 // Measurements, BalanceRocky with the final tuned gains, and the 0.78 rad shutoff. 32-bit float
 // arithmetic as on the AVR, the sketch's constants as written (3.14159, fixed 0.01 s steps).
@@ -27,7 +27,7 @@ struct RockyGains {
   float ji = -87.8864f / 10.0f;
   float sync_gain = 1000.0f;
 
-  // The report's 5-pole placement, Kp 2001.8, Ki 9284.1, Ci −4.3075, Jp 4.268, Ji −87.8864 (seed_002.md
+  // The report's 5-pole placement, Kp 2001.8, Ki 9284.1, Ci −4.3075, Jp 4.268, Ji −87.8864 (docs/reference/seed_002.md
   // §3.3: poles −α/3 ×3 and −0.1 ×2 for the left motor's α = 22.3146; the sketch's base constants before
   // its tuning factors), in the sign of the report's own design, Mfb = M/(1 + M·J): u = K(s)·θ − J(s)·v,
   // i.e. the sketch's sum v_d = Kp θ + Ki ∫θ + Jp v + Ji x + Ci ∫x with Jp, Ji, Ci negated. In the linear

@@ -31,7 +31,7 @@ const std::array<GuardSpec, AeroShieldModel::guard_count> kGuards{{
     {"release_high", -1},
 }};
 
-// Defaults of the shipped preset are the identified model of aeroshield-mcu.md section 6; the schema only
+// Defaults of the shipped preset are the identified model of docs/reference/aeroshield-mcu.md section 6; the schema only
 // bounds what is physically meaningful.
 const std::array<ParameterSpec, AeroShieldModel::param_count> kParams{{
     {"thrust_a", "rad/(s^2 V^2)", 0.0, inf, "thrust acceleration per squared lagged motor voltage"},

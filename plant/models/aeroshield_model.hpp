@@ -1,5 +1,5 @@
 #pragma once
-// The AeroShield propeller pendulum (seed 003; reference/aeroshield-mcu.md section 6).
+// The AeroShield propeller pendulum (seed 003; docs/reference/aeroshield-mcu.md section 6).
 //
 //   θ̈ = a·w² − b·(sin(θ+e) − sin e) − c·θ̇ − f·tanh(k_c θ̇) − k_s·exp(−(θ̇/θ̇_S)²)·θ̇/θ̇_S
 //        − k_a·θ̇²·tanh(k_r θ̇) + d / J

@@ -40,7 +40,7 @@ const std::array<SignalSpec, Model::output_count> kOutputs{{
     {"accel_z_lsb", "LSB", "LSM6 accelerometer z register before rounding"},
 }};
 
-// Defaults are the report's values (reference/seed_002.md §2, §10); the preset lists them all.
+// Defaults are the report's values (docs/reference/seed_002.md §2, §10); the preset lists them all.
 const std::array<ParameterSpec, Model::param_count> kParams{{
     {"gravity_m_s2", "m/s^2", 0.0, inf, "gravitational acceleration (the report's 9.81)"},
     {"pendulum_length_m", "m", 1e-3, inf, "effective pendulum length l = g/omega_n^2 (Table 1)"},

@@ -1,5 +1,5 @@
 #pragma once
-// The Pololu Balboa 32U4 "Rocky" self-balancing robot of seed 002 (reference/seed_002.md): the report's
+// The Pololu Balboa 32U4 "Rocky" self-balancing robot of seed 002 (docs/reference/seed_002.md): the report's
 // wheeled inverted pendulum driven by two first-order speed-controlled motors.
 //
 //   wheel i:  v̇_i = α_i (β_i u_i − v_i),  ẋ_i = v_i           (report §1.3, corrected: DC gain β, rate α)

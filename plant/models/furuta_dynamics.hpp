@@ -1,5 +1,5 @@
 #pragma once
-// Rigid two-link rotary (Furuta) pendulum, in the conventions of seed 000 (reference/seed_000.md §1.2–1.6):
+// Rigid two-link rotary (Furuta) pendulum, in the conventions of seed 000 (docs/reference/seed_000.md §1.2–1.6):
 // arm angle θ about the vertical motor axis, pendulum angle α about the arm, α = 0 upright, α = π hanging.
 //
 //   M(α) [θ̈ α̈]ᵀ + h(α, θ̇, α̇) = [Q_θ Q_α]ᵀ

@@ -43,7 +43,7 @@ const std::array<GuardSpec, Model::guard_count> kGuards{{
     {"pendulum_break_reverse", -1},
 }};
 
-// Defaults are the report's values (reference/seed_000.md §2, §10); the preset lists them all.
+// Defaults are the report's values (docs/reference/seed_000.md §2, §10); the preset lists them all.
 const std::array<ParameterSpec, Model::param_count> kParams{{
     {"arm_inertia_kg_m2", "kg m^2", 1e-9, inf, "arm + rotor about the motor axis (I1zt = SolidWorks arm + fitted rotor)"},
     {"pendulum_mass_kg", "kg", 1e-6, inf, "pendulum mass m2"},

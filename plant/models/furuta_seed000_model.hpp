@@ -1,5 +1,5 @@
 #pragma once
-// The Michigan rotary (Furuta) pendulum of seed 000 (reference/seed_000.md): the full nonlinear two-link
+// The Michigan rotary (Furuta) pendulum of seed 000 (docs/reference/seed_000.md): the full nonlinear two-link
 // model (furuta_dynamics.hpp) with the product of inertia, direction-dependent arm friction and pendulum
 // friction with stick–slip (furuta_joint_friction.hpp), and the actuator chain of the report:
 //

@@ -44,7 +44,7 @@ const std::array<GuardSpec, Model::guard_count> kGuards{{
     {"pendulum_break_reverse", -1},
 }};
 
-// Defaults are Table 2 of the report (reference/seed_001.md §2.1); the presets list every value.
+// Defaults are Table 2 of the report (docs/reference/seed_001.md §2.1); the presets list every value.
 const std::array<ParameterSpec, Model::param_count> kParams{{
     {"arm_inertia_kg_m2", "kg m^2", 0.0, inf, "horizontal arm assembly about the motor axis, I_1,Oz"},
     {"arm_mass_kg", "kg", 0.0, inf, "arm mass M_1 (enters only as M_1 L_11^2)"},

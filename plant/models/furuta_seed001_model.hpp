@@ -1,5 +1,5 @@
 #pragma once
-// The ME552 rotary (Furuta) pendulum of seed 001 (reference/seed_001.md): the corrected two-link model
+// The ME552 rotary (Furuta) pendulum of seed 001 (docs/reference/seed_001.md): the corrected two-link model
 // (§1.5 α-form, the same equations as furuta_dynamics.hpp), Coulomb + viscous friction with stiction at
 // both joints (furuta_joint_friction.hpp), and the report's actuator chain (§1.7):
 //

@@ -36,7 +36,7 @@ const std::array<SignalSpec, 6> kOutputs{{
     {"motor_torque_nm", "N m", "motor torque at the arm G1*V_m - G2*theta_dot (efficiencies and gear included)"},
 }};
 
-// Defaults are the report's Table 1 (reference/seed_004.md §2.1); each preset lists every value.
+// Defaults are the report's Table 1 (docs/reference/seed_004.md §2.1); each preset lists every value.
 const std::array<ParameterSpec, Model::param_count> kParams{{
     {"arm_inertia_kg_m2", "kg m^2", 1e-9, inf, "arm (with rotor and coupler) about the motor axis, j_a"},
     {"pendulum_mass_kg", "kg", 1e-6, inf, "pendulum mass m_p, lumped at its centre of gravity"},

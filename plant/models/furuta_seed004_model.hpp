@@ -1,5 +1,5 @@
 #pragma once
-// The ESP32 rotary (Furuta) pendulum with swing-up of seed 004 (reference/seed_004.md): the report's
+// The ESP32 rotary (Furuta) pendulum with swing-up of seed 004 (docs/reference/seed_004.md): the report's
 // lumped-mass two-link model (pendulum mass at l_p with its own inertia j_p about its centre of mass, the
 // pendulum's inertia about the vertical ignored, §1.4/§1.10), arm and pendulum viscous damping, and the
 // geared DC motor behind a PWM H-bridge on a 12 V battery (geared_motor_pwm.hpp):

@@ -1,6 +1,6 @@
 #pragma once
 // A geared DC motor driven by an H-bridge from an MCU's PWM output, in the form of seed 004
-// (reference/seed_004.md §1.7, §2.2, §3.6, §4.2; the Quanser SRV02 form):
+// (docs/reference/seed_004.md §1.7, §2.2, §3.6, §4.2; the Quanser SRV02 form):
 //
 //   v_cmd ── clamp ±V_supply ── PWM counts = round(v/V_supply · full_scale) ── dead zone |counts| < dz → 0
 //         ── |counts| + direction bit to the H-bridge ── V_m = direction · |counts|/full_scale · V_supply
@@ -31,7 +31,7 @@ struct GearedMotor {
   double motor_efficiency = 1.0;   // η_m
   double gearbox_efficiency = 1.0; // η_g
   // k_t and k_m already referred to the output shaft (identified from output-shaft RPM): the gear ratio
-  // then must not multiply them again (reference/seed_004.md §1.9 "Alternative linear models").
+  // then must not multiply them again (docs/reference/seed_004.md §1.9 "Alternative linear models").
   bool constants_at_output_shaft = false;
 
   [[nodiscard]] double effective_ratio() const { return constants_at_output_shaft ? 1.0 : gear_ratio; }

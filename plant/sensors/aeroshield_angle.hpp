@@ -1,5 +1,5 @@
 #pragma once
-// The AeroShield support library's use of the AS5600 (aeroshield-mcu.md section 4), shared by the MCU
+// The AeroShield support library's use of the AS5600 (docs/reference/aeroshield-mcu.md section 4), shared by the MCU
 // emulation and any firmware model so both calibrate and convert exactly alike.
 //
 // At boot, with the pendulum hanging at rest, the library reads RAW ANGLE and programs the output range

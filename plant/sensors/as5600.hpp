@@ -1,6 +1,6 @@
 #pragma once
 // Register-map model of the ams AS5600 12-bit magnetic rotary position sensor (datasheet v1-06, 2018-06),
-// the AeroShield's angle sensor on I²C address 0x36 (aeroshield-mcu.md section 4).
+// the AeroShield's angle sensor on I²C address 0x36 (docs/reference/aeroshield-mcu.md section 4).
 //
 // Two users: the protocol-level MCU emulation (direct register access), and later a TWI slave inside an
 // AVR simulator (the i2c_* byte stream). Both see the same register map, so the model is byte-exact:

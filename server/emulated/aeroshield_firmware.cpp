@@ -37,7 +37,7 @@ const ConfigTable<AeroShieldConfig> kAeroShieldTable{{
 
 HILBENCH_REGISTRATION = FirmwareRegistry::instance().add(firmware_kind<AeroShieldConfig>({
     .name = "aeroshield",
-    .summary = "the AeroShield's Uno: PWM on D5, AS5600 over I2C, potentiometer on A3 (aeroshield-mcu.md section 2)",
+    .summary = "the AeroShield's Uno: PWM on D5, AS5600 over I2C, potentiometer on A3 (docs/reference/aeroshield-mcu.md section 2)",
     .table = kAeroShieldTable,
     .options = {DeviceOption::i2c_read_us, DeviceOption::i2c_jitter, DeviceOption::pwm},
     .faults = {Fault::sensor_stuck, Fault::sensor_noise, Fault::sensor_offset, Fault::i2c_failure, Fault::magnet_lost,

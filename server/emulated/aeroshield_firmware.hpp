@@ -1,5 +1,5 @@
 #pragma once
-// The AeroShield MCU sketch (aeroshield-mcu.md section 2) as the MCU engine runs it: calibration and
+// The AeroShield MCU sketch (docs/reference/aeroshield-mcu.md section 2) as the MCU engine runs it: calibration and
 // beeps in setup(), then per command: read 4 bytes, write the motor PWM (D5), stamp control_time, read
 // the AS5600 over I²C, read the potentiometer (A3), send the 24-byte packet.
 #include <cstdint>

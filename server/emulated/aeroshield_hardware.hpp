@@ -1,5 +1,5 @@
 #pragma once
-// The AeroShield board around its Uno (aeroshield-mcu.md sections 3 and 4), one model for both benches:
+// The AeroShield board around its Uno (docs/reference/aeroshield-mcu.md sections 3 and 4), one model for both benches:
 // the protocol-level firmware emulation (aeroshield_firmware) and the simavr board that runs the real
 // sketch (simavr/aeroshield_board). Both read these numbers from the same device file
 // (fixtures/devices/aeroshield.json) and convert through the same functions, so the two wire the same

@@ -1,4 +1,4 @@
-// The report's own Balboa sketch (reference/seed_002.md §5, §8.3): no inbound commands, the balancing
+// The report's own Balboa sketch (docs/reference/seed_002.md §5, §8.3): no inbound commands, the balancing
 // controller running in loop() on millis(), "Starting" when armed and the tab-separated telemetry line
 // every > 103 ms, as a periodic-tick firmware (DeviceFirmware::tick).
 //

@@ -2,7 +2,7 @@
 // A motor-and-quadrature-encoder rig's MCU (the rotary pendulums of seeds 000, 001 and 004): per command
 // read the 4-byte float, write the actuator, stamp control_time, latch the encoder counters, send the
 // packed telemetry. None of those reports gives a host protocol; this is the AeroShield family's
-// (aeroshield-mcu.md section 1) with encoder counts in place of the angle, so the same host code works.
+// (docs/reference/aeroshield-mcu.md section 1) with encoder counts in place of the angle, so the same host code works.
 // Which plant input the command drives and which plant outputs the counters follow is data: the
 // device file (fixtures/devices/furuta.json) names them, so a new rig of this kind is a fixture, not code.
 #include <cstdint>

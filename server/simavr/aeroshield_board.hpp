@@ -1,5 +1,5 @@
 #pragma once
-// The AeroShield's wiring around the simulated Uno (aeroshield-mcu.md sections 3 and 4): the AS5600 on
+// The AeroShield's wiring around the simulated Uno (docs/reference/aeroshield-mcu.md sections 3 and 4): the AS5600 on
 // the TWI bus at 0x36 with the magnet turning with the pendulum, the motor driver on D5 (Timer0 OC0B),
 // the potentiometer's wiper on A3 (ADC3). The board's numbers (magnet mounting, full-scale motor voltage,
 // the knob at power-on) and their conversions are emulated/aeroshield_hardware's, read from the same

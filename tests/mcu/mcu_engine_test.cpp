@@ -1,4 +1,4 @@
-// The MCU engine's timing model, in process and exact: the cycle decomposition of aeroshield-mcu.md
+// The MCU engine's timing model, in process and exact: the cycle decomposition of docs/reference/aeroshield-mcu.md
 // section 5 (wire time, poll delay, actuation, I²C read, ADC, reply bytes).
 #include <gtest/gtest.h>
 

@@ -22,7 +22,7 @@ inline std::unique_ptr<PlantSimulator> make_furuta(const std::map<std::string, d
 inline const std::map<std::string, double> kNoCoulomb{
     {"arm_coulomb_forward_nm", 0.0}, {"arm_coulomb_reverse_nm", 0.0}, {"pendulum_coulomb_nm", 0.0}};
 
-// The report's gains (reference/seed_000.md §4.1), designed on torque and applied as volts.
+// The report's gains (docs/reference/seed_000.md §4.1), designed on torque and applied as volts.
 inline const std::vector<double> kReportK{-1.2910, -2.9161, -66.3961, -8.4496};
 
 struct ClosedLoopRun {

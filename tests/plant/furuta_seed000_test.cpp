@@ -1,4 +1,4 @@
-// furuta-seed000 against the numbers of its report (reference/seed_000.md §3.2, §4.1, §5.2–5.3, §10).
+// furuta-seed000 against the numbers of its report (docs/reference/seed_000.md §3.2, §4.1, §5.2–5.3, §10).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// furuta-seed001 against the numbers of its report (reference/seed_001.md): the linear model and Table 3's
+// furuta-seed001 against the numbers of its report (docs/reference/seed_001.md): the linear model and Table 3's
 // LQR (through the real `hilbench lqr`), the 9 ms Simulink sample-time limit, the α̇-kick residual, the identification
 // experiments' friction and swing period, stick/break-away, the LQR balance at 100 Hz for both presets,
 // and `hilbench serve --plant furuta-seed001` over a real pty.

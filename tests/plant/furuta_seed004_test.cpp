@@ -1,4 +1,4 @@
-// furuta-seed004 ("report-numeric") and furuta-seed004-table against the numbers of reference/seed_004.md:
+// furuta-seed004 ("report-numeric") and furuta-seed004-table against the numbers of docs/reference/seed_004.md:
 // the printed A, B and poles (§1.8) through the real `hilbench linearize`/`lqr` CLI, Table 1's linear models
 // (§1.9), the PWM chain with its ±40-count dead zone (§2.2, §4.2), the encoders (§2.2), the derived LQR and
 // pole-placement numbers (§3.1, §3.2), LQR balance from 0.1 rad at 100 Hz, and `serve` over a real pty.

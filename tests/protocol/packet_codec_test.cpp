@@ -143,7 +143,7 @@ TEST(PacketCodec, KnownByteVectors) {
   EXPECT_EQ(a.get_unsigned(0), 0x3f800000U);
 }
 
-// One AeroShield telemetry packet, written by hand from aeroshield-mcu.md section 1.
+// One AeroShield telemetry packet, written by hand from docs/reference/aeroshield-mcu.md section 1.
 TEST(PacketCodec, AeroshieldTelemetryPacket) {
   const ProtocolSpec spec = load_protocol("aeroshield");
   PacketBuffer command(spec.command);

@@ -90,7 +90,7 @@ TEST(BalboaText, ArmsAfterTheDwellAndPrintsTheTabSeparatedLine) {
 }
 
 // The report's final gains in the report's own model: the fast modes are stable (the robot catches the
-// released tilt), but the slow mode is not (linear analysis, seed_002.md §3.4: a real pole at +0.295/s,
+// released tilt), but the slow mode is not (linear analysis, docs/reference/seed_002.md §3.4: a real pole at +0.295/s,
 // made faster here by the ~11 ms update and saturation), so the robot drives off and the 0.78 rad shutoff
 // trips after a few seconds. The report's "hardware-stable" is NOT reproduced by its model; this test
 // pins down what the emulation does, so a change to the plant or the sketch shows up here.

@@ -48,7 +48,7 @@ TEST_F(ServeTest, AvrPwmModeReproducesThePublishedSketchWrapAround) {
   start({"--record", (dir_ / "rec.csv").string(), "--pwm", "avr"});
   auto host = open_host();
   open_and_boot(*host);
-  // aeroshield-mcu.md section 3, measured on an ATmega328P in simavr.
+  // docs/reference/aeroshield-mcu.md section 3, measured on an ATmega328P in simavr.
   const std::vector<std::pair<float, int>> table{{0, 0},     {1, 2},     {50, 127},  {99.9f, 254}, {100, 255}, {100.5f, 0},
                                                  {101, 1},   {120, 50},  {150, 126}, {200, 254},   {1000, 246}, {-0.1f, 0},
                                                  {-1, 254},  {-10, 231}, {-50, 129}, {1e10f, 0},   {std::nanf(""), 0}};

@@ -1,4 +1,4 @@
-// The emulated AeroShield over a real pty, as a host script sees it (aeroshield-mcu.md sections 1, 2).
+// The emulated AeroShield over a real pty, as a host script sees it (docs/reference/aeroshield-mcu.md sections 1, 2).
 #include <cmath>
 #include <cstring>
 #include <filesystem>

@@ -1,5 +1,5 @@
 // AeroShield MCU sketch for an Arduino Uno (ATmega328P, 16 MHz), written from
-// shared/reference/aeroshield-mcu.md section 2: the device's own firmware, the same image that would be
+// docs/reference/aeroshield-mcu.md section 2: the device's own firmware, the same image that would be
 // flashed on the board. It reads the AS5600 over I²C (Wire), drives the propeller motor with PWM on D5,
 // reads the potentiometer on A3 and speaks the 4-byte command / 24-byte telemetry protocol.
 //

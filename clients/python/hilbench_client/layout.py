@@ -12,7 +12,7 @@ from pathlib import Path
 
 from .errors import LayoutError
 
-# The documented AeroShield protocol (reference/aeroshield-mcu.md section 1), used only when no JSON is found.
+# The documented AeroShield protocol (docs/reference/aeroshield-mcu.md section 1), used only when no JSON is found.
 DOCUMENTED = {
     "name": "aeroshield",
     "banner": "--- MCU starting ---\r\n",
