@@ -12,6 +12,10 @@ add_custom_command(
   COMMENT "Embedding the dashboard's page (server/http/web)"
   VERBATIM)
 
+# The protocol-level firmwares, one file per kind, each registering itself (FirmwareRegistry): a new
+# device's firmware is a new file here, found without editing this list.
+file(GLOB HILBENCH_EMULATED_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} emulated/*.cpp)
+
 add_library(hilbench_server OBJECT
   cli/options.cpp
   cli/command.cpp
@@ -27,14 +31,7 @@ add_library(hilbench_server OBJECT
   device/device_options.cpp
   device/device_spec.cpp
   device/device.cpp
-  emulated/command_reply_firmware.cpp
-  emulated/aeroshield_hardware.cpp
-  emulated/pwm_conversion.cpp
-  emulated/aeroshield_firmware.cpp
-  emulated/encoder_motor_firmware.cpp
-  emulated/balboa_sensors.cpp
-  emulated/balboa_firmware.cpp
-  emulated/balboa_text_firmware.cpp
+  ${HILBENCH_EMULATED_SOURCES}
   realtime/realtime_thread.cpp
   realtime/tx_scheduler.cpp
   transport/host_port.cpp
@@ -59,6 +56,7 @@ add_library(hilbench_server OBJECT
   commands/input_sequence.cpp
   commands/sim_command.cpp
   commands/plants_command.cpp
+  commands/devices_command.cpp
   commands/linearized_plant.cpp
   commands/linearize_command.cpp
   commands/lqr_command.cpp

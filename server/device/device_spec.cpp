@@ -33,6 +33,8 @@ std::string resolve_device_name(const std::string& device, const std::filesystem
 
 }  // namespace
 
+std::vector<ConfigKeyDoc> engine_key_docs() { return kUartTable.docs(); }
+
 const std::vector<std::string>& device_file_keys() {
   static const std::vector<std::string> keys{"description", "protocol", "firmware", "uart", "dashboard"};
   return keys;

@@ -49,6 +49,8 @@ struct DeviceSpec {
   [[nodiscard]] std::vector<Fault> faults() const;
 };
 
+// The device file's keys the MCU engine reads ("uart"), documented like a firmware's table.
+[[nodiscard]] std::vector<ConfigKeyDoc> engine_key_docs();
 // The keys of a device file the device layer itself reads; the firmware's table reads the rest.
 [[nodiscard]] const std::vector<std::string>& device_file_keys();
 

@@ -9,6 +9,10 @@ if(NOT SIMAVR_INCLUDE_DIR OR NOT SIMAVR_LIBRARY)
 endif()
 set(HILBENCH_SIMAVR ON CACHE INTERNAL "")
 
+# The boards around the simulated MCU, one file per device kind, each registering itself
+# (SimavrBoardRegistry): a new board is a new *_board.cpp, found without editing this list.
+file(GLOB HILBENCH_SIMAVR_BOARDS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *_board.cpp)
+
 add_library(hilbench_firmware OBJECT
   avr_image.cpp
   avr_machine.cpp
@@ -17,7 +21,7 @@ add_library(hilbench_firmware OBJECT
   uart_bridge.cpp
   inprocess_device.cpp
   uart_frame_timing.cpp
-  aeroshield_board.cpp
+  ${HILBENCH_SIMAVR_BOARDS}
   simulation_pacer.cpp
   firmware_runner.cpp
   firmware_command.cpp  # the subcommand exists only where simavr does

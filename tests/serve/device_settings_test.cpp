@@ -173,5 +173,22 @@ TEST(DeviceRefusals, EveryPresetRefusesEachFlagAndFaultItsDeviceLacksAndTakesThe
   EXPECT_GT(refused_faults, 20);
 }
 
+TEST(DevicesCommand, ListsTheDeviceFilesAndShowsWhatOneTakes) {
+  const ProcessResult list = run_hilbench({"devices"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  for (const std::string line : {"aeroshield   aeroshield", "balboa-text  balboa_text", "furuta       encoder_motor"}) {
+    EXPECT_NE(list.out.find(line), std::string::npos) << list.out;
+  }
+  const ProcessResult furuta = run_hilbench({"devices", "--show", "furuta"});
+  ASSERT_EQ(furuta.exit_code, 0) << furuta.err;
+  EXPECT_NE(furuta.out.find("options: --loop-jitter, --no-reset-on-open\n"), std::string::npos) << furuta.out;
+  EXPECT_EQ(furuta.out.find("magnet_lost"), std::string::npos) << "a Furuta has no magnet to lose";
+  EXPECT_NE(furuta.out.find("uart.loop_period_us"), std::string::npos) << furuta.out;
+  EXPECT_NE(furuta.out.find("timing.encoder_read_us"), std::string::npos) << furuta.out;
+  const ProcessResult unknown = run_hilbench({"devices", "--show", "segway"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("unknown device 'segway'"), std::string::npos) << unknown.err;
+}
+
 }  // namespace
 }  // namespace hilbench::test
