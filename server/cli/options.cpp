@@ -101,10 +101,14 @@ ParsedOptions parse_options(const std::string& command, std::span<const OptionSp
   return out;
 }
 
+std::string option_spelling(const OptionSpec& spec) {
+  return (spec.name.size() == 1 ? "-" : "--") + spec.name + (spec.value_name.empty() ? "" : " " + spec.value_name);
+}
+
 std::string format_option_help(std::span<const OptionSpec> specs) {
   std::ostringstream out;
   for (const auto& s : specs) {
-    std::string left = "  --" + s.name + (s.value_name.empty() ? "" : " " + s.value_name);
+    std::string left = "  " + option_spelling(s);
     if (left.size() < 28) left.resize(28, ' ');
     else left += "\n" + std::string(28, ' ');
     out << left << s.help;

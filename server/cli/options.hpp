@@ -48,6 +48,8 @@ class ParsedOptions {
 [[nodiscard]] ParsedOptions parse_options(const std::string& command, std::span<const OptionSpec> specs,
                                           std::span<const std::string> args, std::size_t max_positional);
 
+// "--plant NAME", "-j N" (a one-letter option is spelled with one dash; both spellings are accepted).
+[[nodiscard]] std::string option_spelling(const OptionSpec& spec);
 [[nodiscard]] std::string format_option_help(std::span<const OptionSpec> specs);
 
 

@@ -94,7 +94,6 @@ int run_bench(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "bench-integrators",
     .summary = "benchmark: CVODE vs RK4 wall time and error on the 50 s identification record",
-    .synopsis = "[--plant NAME] [--record FILE.csv] [--dt S] [--repeat N]",
     .description = "Prints wall time (best and median of --repeat runs), speed as a multiple of real time, steps,\n"
                    "right-hand-side evaluations and the largest state error against a CVODE run at rtol 1e-12.",
     .options = {{"plant", "NAME", "preset name or path to a plant JSON", "aeroshield"},

@@ -72,7 +72,6 @@ int run_devices(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "devices",
     .summary = "list device files (fixtures/devices): firmware kind, protocol, description",
-    .synopsis = "[--show NAME]",
     .description = "Each line: device name, firmware kind, protocol, description. --show prints the options and\n"
                    "faults the device takes and every key of its file, with unit, range, default and the file's value.",
     .options = {{"show", "NAME", "show one device (a name in fixtures/devices or a device file)", ""}},

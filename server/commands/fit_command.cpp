@@ -77,7 +77,6 @@ int run_fit(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "fit",
     .summary = "replay a recorded experiment through a plant and print the NRMSE fit",
-    .synopsis = "[--plant NAME] [--record FILE.csv] [--dt S] [--out FILE.csv] [--min-fit PCT]",
     .description = "Default record: ../shared/data/aeroshield_ident.csv (a real AeroShield, 5000 samples at 10 ms).\n"
                    "fit = 100 (1 - |y - y_sim| / |y - mean(y)|). Exit 1 if the fit is below --min-fit.",
     .options = {{"plant", "NAME", "preset name or path to a plant JSON", "aeroshield"},

@@ -30,7 +30,7 @@ int run_linearize(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "linearize",
     .summary = "linearise a plant about a named operating point (JSON: states, A, B, C, D, poles)",
-    .synopsis = "--plant NAME|FILE.json [--at POINT] [--input NAME[,NAME...]]",
+    .required = {"plant"},
     .description =
         "Prints JSON {plant, model, operating_point, equilibrium_residual, states, inputs, outputs, A, B, C, D,\n"
         "poles}: dx/dt = A x + B u, y = C x + D u in deviations from the point, matrices as arrays of rows,\n"

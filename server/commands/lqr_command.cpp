@@ -91,7 +91,7 @@ int run_lqr(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "lqr",
     .summary = "continuous-time LQR gains about an operating point (JSON: K, closed-loop poles, residual)",
-    .synopsis = "--plant NAME|FILE.json --Q q1,q2,... --R r[,r2...] [--at POINT] [--input NAME[,NAME...]]",
+    .required = {"plant", "Q", "R"},
     .description =
         "Linearises as 'hilbench linearize' does, solves the continuous algebraic Riccati equation\n"
         "A'P + PA - PBR^-1B'P + Q = 0 with Q = diag(--Q), R = diag(--R), and prints JSON {plant, model,\n"

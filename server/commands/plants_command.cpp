@@ -50,7 +50,6 @@ int run_plants(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "plants",
     .summary = "list plant presets (fixtures/plants), one per line",
-    .synopsis = "[--show NAME]",
     .description = "Each line: preset name, model, description. --show prints a preset's states, inputs and\n"
                    "parameters with units and meaning.",
     .options = {{"show", "NAME", "show one preset (or plant file) in full", ""}},

@@ -43,7 +43,7 @@ int run_replay(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "replay",
     .summary = "replay a recorded run (--record CSV or a scenario trace.csv) in the web dashboard",
-    .synopsis = "TRACE.csv [--http HOST:PORT] [--speed X] [--loop] [--paused] [--http-rate HZ] [--control-token TOKEN]",
+    .positional = "TRACE.csv",
     .description =
         "Serves the same page as `serve --http`, fed from the file instead of a running device: open\n"
         "http://HOST:PORT/ in a browser. The page's controls become play/pause, a time slider and the speed;\n"

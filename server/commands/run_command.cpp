@@ -77,14 +77,14 @@ int run_scenario(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "run",
     .summary = "run one scenario (plant, controller, events, assertions) in lockstep; exit 0 pass, 1 fail, 2 error",
-    .synopsis = "FILE.json [--out DIR] [--junit FILE] [--seed N] [--no-plot]",
+    .positional = "FILE.json",
     .description =
         "Runs the scenario against the emulated device (the same session as 'hilbench serve', lockstep) with an\n"
         "in-process controller or an external host program on a pty, fires its events through the control\n"
         "handler, evaluates every assertion and prints one line each. Writes DIR/trace.csv (one row per host\n"
         "sample), DIR/result.json (every assertion with its measured value, events, counters) and DIR/plot.png\n"
         "(gnuplot). Exit 0 when every assertion passed, 1 when one failed, 2 when the file is bad or the\n"
-        "scenario could not run. See fixtures/scenarios/ and the README for the format.",
+        "scenario could not run. See fixtures/scenarios/ and docs/scenarios.md for the format.",
     .options = {{"out", "DIR", "output folder (default runs/NAME)", ""},
                 {"junit", "FILE", "also write a JUnit XML file with this scenario as one testcase", ""},
                 {"seed", "N", "seed for every random draw (overrides the file's)", ""},

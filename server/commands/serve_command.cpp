@@ -94,10 +94,7 @@ int run_serve(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "serve",
     .summary = "be the device: serve the MCU protocol on a pty, tty or TCP port",
-    .synopsis = "[--plant NAME] [--link PATH | --attach TTY | --tcp HOST:PORT] [--baud N|auto] [--boot-ms MS]\n"
-                "       [--no-reset-on-open] [--clock real|lockstep] [--ts S] [--seed N] [--micros-start US]\n"
-                "       [--record FILE.csv] [--i2c-us US] [--i2c-jitter SPEC] [--loop-jitter SPEC] [--pwm saturate|avr]\n"
-                "       [--control HOST:PORT] [--control-token TOKEN] [--http HOST:PORT] [--http-rate HZ]",
+    .alternatives = {{"link", "attach", "tcp"}},
     .description =
         "Prints 'ready <link> -> <slave> (<plant>, <baud> baud)' when serving, then serves until SIGINT or SIGTERM.\n"
         "Like a USB Arduino, the MCU resets when a host opens the port: boot takes --boot-ms, then the banner\n"
@@ -127,7 +124,7 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"control-token", "TOKEN", "required in every control request; needed to bind beyond loopback", ""},
                 {"http", "HOST:PORT", "live web dashboard (127.0.0.1:0 picks a free port; beyond loopback needs --control-token)", ""},
                 {"http-rate", "HZ", "dashboard state frames per second", "60"},
-                {"fault", "NAME:K=V,...", "inject a fault from the start (see the README's fault table)", "", true},
+                {"fault", "NAME:K=V,...", "inject a fault from the start; one this device lacks is refused (docs/control-and-faults.md)", "", true},
                 {"integrator", "cvode|rk4", "the plant's integrator (default: the plant file's)", ""},
                 {"no-realtime", "", "do not ask for SCHED_FIFO or lock memory", ""}},
     .run = run_serve,

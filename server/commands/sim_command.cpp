@@ -48,7 +48,7 @@ int run_sim(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "sim",
     .summary = "simulate a plant offline against an input CSV",
-    .synopsis = "--plant NAME|FILE.json --input FILE.csv [--dt S] [--out FILE.csv] [--integrator cvode|rk4]",
+    .required = {"plant", "input"},
     .description =
         "Reads the plant's input columns (u_vrms for the AeroShield; other columns are ignored), holds each row\n"
         "for --dt seconds starting at rest, and writes CSV 't,<states...>,<inputs...>': row k is the state at\n"

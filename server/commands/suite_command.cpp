@@ -160,7 +160,7 @@ int run_suite(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "suite",
     .summary = "run many scenarios N at a time (one 'hilbench run' process each), JUnit report; exit 0 if all pass",
-    .synopsis = "DIR|FILE.json... [-j N] [--junit FILE] [--out DIR] [--seed N] [--no-plot]",
+    .positional = "DIR|FILE.json...",
     .description =
         "Each folder contributes its own *.json files (not its subfolders: fixtures/scenarios/failing/ holds the\n"
         "failing-on-purpose example). Each scenario runs as 'hilbench run FILE --out DIR/STEM' with its output\n"

@@ -87,8 +87,8 @@ int run_firmware_command(const cli::ParsedOptions& options) { return run_firmwar
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "firmware",
     .summary = "run unmodified AVR firmware (.elf/.hex) in simavr, wired to the plant",
-    .synopsis = "--elf FILE|--hex FILE [--mcu atmega328p] [--freq 16000000] [--role device|controller]\n"
-                "       [--plant NAME] [--link PATH | --attach TTY | --in-process] [--clock real|lockstep] [--ts S] [--pot PCT]",
+    .required = {"elf"},
+    .alternatives = {{"elf", "hex"}, {"link", "attach", "in-process"}},
     .description =
         "Runs the image in simavr with UART0 bridged to a new pty (--link) or an existing tty (--attach).\n"
         "Role device: the firmware is the board's MCU; an AS5600 answers on the TWI bus at 0x36, D5's\n"

@@ -41,6 +41,39 @@ TEST(CliHelp, SubcommandHelpListsEveryOption) {
   }
 }
 
+// The usage line is generated from the option table: every option of every command is in it (serve's
+// hand-written one once lacked --fault, --integrator and --no-realtime).
+TEST(CliHelp, EveryCommandsUsageLineNamesEveryOptionOfItsTable) {
+  const ProcessResult top = run_hilbench({"--help"});
+  std::vector<std::string> commands;
+  for (std::size_t at = top.out.find("\n  "); at != std::string::npos; at = top.out.find("\n  ", at + 1)) {
+    const std::size_t start = at + 3, end = top.out.find(' ', start);
+    commands.push_back(top.out.substr(start, end - start));
+  }
+  ASSERT_GE(commands.size(), 10u) << top.out;
+  for (const std::string& c : commands) {
+    SCOPED_TRACE(c);
+    const ProcessResult r = run_hilbench({c, "--help"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string usage = r.out.substr(0, r.out.find("\n\n"));
+    const std::string table = r.out.substr(r.out.find("\noptions:\n"));
+    std::size_t options = 0;
+    for (std::size_t at = table.find("\n  -"); at != std::string::npos; at = table.find("\n  -", at + 1)) {
+      const std::size_t start = at + 3, end = table.find_first_of(" \n", start);
+      const std::string flag = table.substr(start, end - start);
+      if (flag == "--help") continue;
+      ++options;
+      const std::size_t in_usage = usage.find(flag);
+      EXPECT_TRUE(in_usage != std::string::npos && std::string(" ]\n").find(usage[in_usage + flag.size()]) != std::string::npos)
+          << flag << " missing from: " << usage;
+    }
+    EXPECT_GT(options, 0u);
+  }
+  const ProcessResult serve = run_hilbench({"serve", "--help"});
+  EXPECT_NE(serve.out.find("[--link PATH | --attach TTY | --tcp HOST:PORT]"), std::string::npos) << serve.out;
+  EXPECT_EQ(run_hilbench({"sim", "--help"}).out.rfind("usage: hilbench sim --plant NAME --input FILE.csv [--dt S]", 0), 0u);
+}
+
 TEST(CliPlants, ListsPresetsOnePerLine) {
   const ProcessResult r = run_hilbench({"plants"});
   EXPECT_EQ(r.exit_code, 0);
