@@ -8,6 +8,7 @@ add_library(hilbench_plant OBJECT
   plant_definition.cpp
   integrator.cpp
   cvode_integrator.cpp
+  arkode_integrator.cpp
   rk4_integrator.cpp
   plant_simulator.cpp
   zoh_run.cpp
@@ -29,5 +30,5 @@ list(FILTER _plant_sources INCLUDE REGEX "^models/.*_model\\.cpp$")
 set_source_files_properties(${_plant_sources} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(hilbench_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(hilbench_plant PUBLIC
-  hilbench_core hilbench_control_math Eigen3::Eigen SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+  hilbench_core hilbench_control_math Eigen3::Eigen SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
   SUNDIALS::sunlinsoldense_shared nlohmann_json::nlohmann_json)

@@ -91,13 +91,24 @@ class AeroShieldModel final : public AutoDiffPlant<AeroShieldModel> {
     using std::exp;
     using std::sin;
     using std::tanh;
+    using std::abs;
     const ParameterSet& p = params_;
     const S thrust = w > 0.0 ? S(p[thrust_a] * w * w) : S(0.0);  // the propeller only pushes one way
     const S gravity = p[gravity_b] * (sin(th + p[gravity_offset_e]) - sin_e_);
     const S viscous = p[viscous_c] * om;
     // Terms whose coefficient is zero (the defaults for Stribeck and air drag) are skipped: the
     // transcendental calls dominate the cost of a right-hand-side evaluation.
-    const S coulomb = p[coulomb_f] != 0.0 ? S(p[coulomb_f] * tanh(p[coulomb_kc] * om)) : S(0.0);
+    S coulomb(0.0);
+    if (p[coulomb_f] != 0.0) {
+      // tanh(k_c ω) as (1 − e)/(1 + e), e = exp(−2 k_c |ω|): glibc's tanh (through expm1) took a quarter
+      // of the loop of a 60 s, 100 Hz PID run on RK4 (perf); this form costs 10 ns against tanh's 17 here.
+      // It is within 2.3e-16 of tanh for every argument (the cancellation in 1 − e near ω = 0 is absolute,
+      // not relative: 20 million random arguments), far below any integration error, and differentiable
+      // for the Jacobian (AutoDiff) as tanh is.
+      const S e = exp(-2.0 * abs(p[coulomb_kc] * om));
+      const S t = (1.0 - e) / (1.0 + e);
+      coulomb = p[coulomb_f] * (om < 0.0 ? S(-t) : t);
+    }
     S sticky(0.0);
     if (p[sticky_ks] != 0.0) {
       const S ratio = om / stribeck_speed_;

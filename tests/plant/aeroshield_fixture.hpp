@@ -9,7 +9,7 @@
 #include "plant/plant_simulator.hpp"
 
 namespace hilbench {
-inline void PrintTo(IntegratorMethod m, std::ostream* os) { *os << (m == IntegratorMethod::cvode ? "cvode" : "rk4"); }
+inline void PrintTo(IntegratorMethod m, std::ostream* os) { *os << integrator_method_name(m); }
 }  // namespace hilbench
 
 namespace hilbench::test {

@@ -125,8 +125,34 @@ TEST_P(StopperTest, HighSpeedStartsCannotTunnelThroughEitherStopper) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Integrators, StopperTest, ::testing::Values(IntegratorMethod::cvode, IntegratorMethod::rk4),
-                         [](const auto& info) { return info.param == IntegratorMethod::cvode ? "cvode" : "rk4"; });
+TEST_P(StopperTest, BouncesThatReturnWithinOneStepAreCaught) {
+  // A 100 Hz host: swings onto the low stopper, then full thrust over the top onto the high one, where the
+  // rebounds shrink until they are captured. After an impact the angle is exactly on the stopper (its guard
+  // is zero); a rebound too slow to leave it for a whole RK4 step used to pass back through unseen.
+  auto sim = make();
+  double max_deg = -1e9, min_deg = 1e9;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 0.01 + 1e-9;
+    double u = 0.025;
+    if ((t >= 1.0 && t < 1.2)) u = 2.5;
+    if ((t >= 6.0 && t < 6.1) || (t >= 10.0 && t < 15.0)) u = 3.7;
+    sim->set_inputs(std::vector<double>{u});
+    sim->advance_to((k + 1) * 0.01);
+    const double deg = sim->state()[0] / kDeg;
+    max_deg = std::max(max_deg, deg);
+    min_deg = std::min(min_deg, deg);
+    ASSERT_LE(deg, 210.0 + 1e-9) << "t = " << (k + 1) * 0.01;
+    ASSERT_GE(deg, -50.0 - 1e-9) << "t = " << (k + 1) * 0.01;
+  }
+  EXPECT_GT(sim->event_count("impact_low"), 0u);
+  EXPECT_GT(sim->event_count("impact_high"), 1u) << "bounces";
+  EXPECT_EQ(sim->mode()[0], 1) << "captured on the high stopper";
+  EXPECT_NEAR(sim->state()[0] / kDeg, 210.0, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, StopperTest,
+                         ::testing::Values(IntegratorMethod::cvode, IntegratorMethod::arkode, IntegratorMethod::rk4),
+                         [](const auto& info) { return std::string(integrator_method_name(info.param)); });
 
 TEST(AeroShieldPhysics, ThrustOnlyPushesOneWay) {
   auto sim = make_aeroshield();

@@ -99,7 +99,7 @@ TEST(PlantFile, BadIntegratorValuesAreNamed) {
   TempDir dir;
   auto j = preset_json();
   j["integrator"]["method"] = "euler";
-  EXPECT_NE(load_error(dir, j.dump()).find("integrator.method: expected \"cvode\" or \"rk4\""), std::string::npos);
+  EXPECT_NE(load_error(dir, j.dump()).find("integrator.method: expected \"cvode\", \"arkode\" or \"rk4\""), std::string::npos);
   j = preset_json();
   j["integrator"]["rtol"] = 0;
   EXPECT_NE(load_error(dir, j.dump()).find("integrator.rtol: expected a number > 0"), std::string::npos);

@@ -173,7 +173,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"listening to a device that takes commands", "/controller", R"({"type": "listen", "period_s": 0.02})",
                 "controller.type: listen is for a device that takes no commands and prints text lines; protocol 'aeroshield' takes commands"},
         BadFile{"unknown integrator", "/overrides", R"({"integrator": {"method": "euler"}})",
-                "overrides.integrator.method: expected \"cvode\" or \"rk4\", got \"euler\""}),
+                "overrides.integrator.method: expected \"cvode\", \"arkode\" or \"rk4\", got \"euler\""}),
     [](const ::testing::TestParamInfo<BadFile>& info) {
       std::string name = info.param.what;
       for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
