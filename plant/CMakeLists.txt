@@ -12,17 +12,16 @@ add_library(hilbench_plant OBJECT
   rk4_integrator.cpp
   plant_simulator.cpp
   zoh_run.cpp
-  models/aeroshield_model.cpp
-  models/furuta_seed000_model.cpp
-  models/furuta_seed001_model.cpp
-  models/furuta_seed004_model.cpp
-  models/balboa_seed002_model.cpp
   analysis/operating_point_lookup.cpp
   analysis/linearization.cpp
   analysis/analysis_json.cpp
   sensors/as5600.cpp
   sensors/aeroshield_angle.cpp
 )
+# One file per plant model, found by glob: adding a device's physics is adding plant/models/NAME_model.cpp
+# (it registers itself), never editing this list. CONFIGURE_DEPENDS re-globs when a model file is added.
+file(GLOB _plant_models CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} models/*_model.cpp)
+target_sources(hilbench_plant PRIVATE ${_plant_models})
 # Every model file declares its tables under the same names (kStates, kParams, ...), the convention that
 # makes models easy to compare: so each model compiles on its own, outside the unity batches.
 get_target_property(_plant_sources hilbench_plant SOURCES)

@@ -62,6 +62,8 @@ add_library(hilbench_server OBJECT
   commands/lqr_command.cpp
   commands/fit_command.cpp
   commands/bench_integrators.cpp
+  commands/integrator_bench_runs.cpp
+  commands/integrator_bench_measure.cpp
   commands/serve_command.cpp
   scenario/scenario_file.cpp
   scenario/trace.cpp
