@@ -4,7 +4,7 @@
 //
 // Reference runs (start_state() says where each starts):
 //   AeroShield  "ident":   the real device's 50 s identification record (../shared/data/aeroshield_ident.csv,
-//                          or --record), 5000 rows held --dt each; its input changes 13 times.
+//                          or --record), 5001 rows held --dt each; its input changes 13 times.
 //               "stopper": 20 s at 10 ms, a fixed shape with a seeded dither on every sample (a closed loop's
 //                          command changes every sample): swings onto the low stopper at -50°, then full
 //                          thrust over the top onto the high stopper, bouncing and coming to rest there.
