@@ -38,6 +38,8 @@ add_library(hilbench_server OBJECT
   transport/pty_transport.cpp
   transport/tty_transport.cpp
   transport/tcp_transport.cpp
+  transport/telnet_codec.cpp
+  transport/rfc2217_server.cpp
   transport/memory_transport.cpp
   serve/bench_clock.cpp
   serve/host_line.cpp

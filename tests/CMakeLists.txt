@@ -1,6 +1,7 @@
 include(GoogleTest)
 
-add_library(hilbench_test_support STATIC support/run_process.cpp support/serve_process.cpp support/serial_host.cpp support/control_client.cpp)
+add_library(hilbench_test_support STATIC support/run_process.cpp support/serve_process.cpp support/serial_host.cpp support/control_client.cpp
+            support/tcp_client.cpp)
 target_include_directories(hilbench_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(hilbench_test_support PRIVATE
   HILBENCH_BINARY="$<TARGET_FILE:hilbench>" HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -45,8 +46,9 @@ hilbench_test(test_layering layering/layering_test.cpp)
 hilbench_test(test_plant plant/aeroshield_physics_test.cpp plant/plant_file_test.cpp plant/integrator_test.cpp plant/as5600_test.cpp plant/scheduled_disturbance_test.cpp)
 hilbench_test(test_cli cli/cli_errors_test.cpp cli/sim_command_test.cpp cli/ident_fit_test.cpp)
 hilbench_test(test_protocol protocol/packet_layout_test.cpp protocol/packet_codec_test.cpp)
+hilbench_test(test_transport transport/telnet_codec_test.cpp transport/rfc2217_server_test.cpp)
 hilbench_test(test_mcu mcu/mcu_engine_test.cpp mcu/uart_lines_test.cpp mcu/jitter_spec_test.cpp mcu/uart_baud_mismatch_test.cpp)
-hilbench_test(test_serve serve/serve_protocol_test.cpp serve/serve_bad_input_test.cpp serve/serve_modes_test.cpp serve/control_channel_test.cpp serve/fault_injection_test.cpp serve/memory_transport_test.cpp serve/encoder_motor_firmware_test.cpp serve/device_settings_test.cpp)
+hilbench_test(test_serve serve/serve_protocol_test.cpp serve/serve_bad_input_test.cpp serve/serve_modes_test.cpp serve/control_channel_test.cpp serve/fault_injection_test.cpp serve/memory_transport_test.cpp serve/encoder_motor_firmware_test.cpp serve/device_settings_test.cpp serve/rfc2217_bad_input_test.cpp)
 hilbench_test(test_furuta plant/furuta_seed000_test.cpp cli/linearize_lqr_test.cpp)
 hilbench_test(test_furuta_seed001 plant/furuta_seed001_test.cpp)
 hilbench_test(test_furuta_seed004 plant/furuta_seed004_test.cpp)

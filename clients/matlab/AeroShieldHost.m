@@ -3,6 +3,8 @@ classdef AeroShieldHost < handle
   %
   %   h = AeroShieldHost(port)                 % 115200 baud, wait up to 5 s for the banner
   %   h = AeroShieldHost(port, baud, 'Timeout', 1, 'BannerTimeout', 5)
+  %   h = AeroShieldHost('tcp://HOST:PORT')    % hilbench serve --tcp HOST:PORT on another machine:
+  %                                            % tcpclient, no serial driver; baud is not used
   %   p = h.BootPacket;                        % the unsolicited packet sent after the banner
   %   p = h.step(u);                           % send u (%) as one float32, return the 24-byte reply
   %   h.close();
@@ -30,8 +32,8 @@ classdef AeroShieldHost < handle
   %   hilbench:badBaud      (Octave) a rate its serialport cannot set, such as the device's 250000
   %   hilbench:bigEndian    the host is big endian (typecast assumes little endian)
   %
-  % Works in MATLAB R2019b+ and in GNU Octave 7 with the instrument-control package: it uses only
-  % serialport, read, write, flush and NumBytesAvailable, which both implement.
+  % Works in MATLAB R2020b+ and in GNU Octave 7 with the instrument-control package: it uses only
+  % serialport or tcpclient, read, write and NumBytesAvailable, which both implement for both.
   % Octave's serialport cannot set 250000 baud (see README.md): run hilbench with --baud auto.
 
   properties (Constant)
@@ -86,10 +88,20 @@ classdef AeroShieldHost < handle
       obj.PortName = char(port);
       obj.BaudRate = baud;
       AeroShieldHost.loadOctavePackage();
-      AeroShieldHost.checkOctaveBaud(baud);
+      [host, tcpPort] = AeroShieldHost.parseTcpUrl(obj.PortName);
       try
-        obj.Port = serialport(obj.PortName, baud);
+        if isempty(host)
+          AeroShieldHost.checkOctaveBaud(baud);
+          obj.Port = serialport(obj.PortName, baud);
+        else
+          % The raw byte stream of `hilbench serve --tcp`: connecting resets the device as opening a
+          % port does, and there is no line speed to set.
+          obj.Port = tcpclient(host, tcpPort);
+        end
       catch err
+        if strcmp(err.identifier, 'hilbench:badBaud')
+          rethrow(err);
+        end
         error('hilbench:noBanner', 'no banner: cannot open ''%s'' at %d baud (%s). Is hilbench serve (or the device) running on that path?', ...
               obj.PortName, baud, err.message);
       end
@@ -149,6 +161,24 @@ classdef AeroShieldHost < handle
       p.raw = raw;
     end
 
+    function [host, port] = parseTcpUrl(name)
+      % 'tcp://HOST:PORT' -> HOST, PORT (a number); anything else -> '', [] (a serial port name).
+      host = '';
+      port = [];
+      if numel(name) < 6 || ~strcmpi(name(1:6), 'tcp://')
+        return;
+      end
+      rest = name(7:end);
+      colon = find(rest == ':', 1, 'last');
+      if ~isempty(colon)
+        port = str2double(rest(colon + 1:end));
+      end
+      if isempty(colon) || colon == 1 || isnan(port) || port ~= round(port) || port < 1 || port > 65535
+        error('hilbench:badPort', 'AeroShieldHost: expected tcp://HOST:PORT, got ''%s''', name);
+      end
+      host = rest(1:colon - 1);
+    end
+
     function checkOctaveBaud(baud)
       % Octave's serialport knows only the standard termios rates. Asked for another one it raises
       % "baud rate not supported" but leaves the port open until Octave exits, so the device is not
@@ -165,7 +195,7 @@ classdef AeroShieldHost < handle
     end
 
     function loadOctavePackage()
-      % MATLAB has serialport built in; Octave needs the instrument-control package.
+      % MATLAB has serialport and tcpclient built in; Octave needs the instrument-control package.
       if exist('OCTAVE_VERSION', 'builtin') && ~exist('serialport')
         try
           pkg('load', 'instrument-control');

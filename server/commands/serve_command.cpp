@@ -18,8 +18,9 @@ ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
   if (auto v = o.find("link")) s.link = *v;
   if (auto v = o.find("attach")) s.attach = *v;
   if (auto v = o.find("tcp")) s.tcp = *v;
-  const int transports = (o.has("link") ? 1 : 0) + (o.has("attach") ? 1 : 0) + (o.has("tcp") ? 1 : 0);
-  if (transports > 1) throw cli::UsageError("hilbench serve: --link, --attach and --tcp are alternatives; give one");
+  if (auto v = o.find("rfc2217")) s.rfc2217 = *v;
+  const int transports = (o.has("link") ? 1 : 0) + (o.has("attach") ? 1 : 0) + (o.has("tcp") ? 1 : 0) + (o.has("rfc2217") ? 1 : 0);
+  if (transports > 1) throw cli::UsageError("hilbench serve: --link, --attach, --tcp and --rfc2217 are alternatives; give one");
   DeviceOptions& d = s.device;
   const std::string baud = o.has("baud") ? o.get("baud") : "";
   if (baud == "auto") {
@@ -94,7 +95,7 @@ int run_serve(const cli::ParsedOptions& options) {
 HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "serve",
     .summary = "be the device: serve the MCU protocol on a pty, tty or TCP port",
-    .alternatives = {{"link", "attach", "tcp"}},
+    .alternatives = {{"link", "attach", "tcp", "rfc2217"}},
     .description =
         "Prints 'ready <link> -> <slave> (<plant>, <baud> baud)' when serving, then serves until SIGINT or SIGTERM.\n"
         "Like a USB Arduino, the MCU resets when a host opens the port: boot takes --boot-ms, then the banner\n"
@@ -108,6 +109,7 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"link", "PATH", "symlink to the new pty's slave (default ./<plant>.tty)", ""},
                 {"attach", "TTY", "use an existing serial device instead of a new pty", ""},
                 {"tcp", "HOST:PORT", "serve the byte stream to one TCP client at a time", ""},
+                {"rfc2217", "HOST:PORT", "serve one RFC 2217 (Telnet COM port) client at a time: pyserial rfc2217:// URLs", ""},
                 {"baud", "N|auto", "device baud rate (default: the protocol file's, 250000 for the AeroShield); auto follows the host's setting on the pty", ""},
                 {"boot-ms", "MS", "time from reset to the banner", "2000"},
                 {"no-reset-on-open", "", "boot once at start instead of at every host open", ""},

@@ -14,6 +14,7 @@ struct ServeOptions {
   std::string link;          // pty symlink; default ./<plant>.tty
   std::string attach;        // existing tty
   std::string tcp;           // HOST:PORT
+  std::string rfc2217;       // HOST:PORT
   ClockMode clock = ClockMode::real;
   double ts_s = 0.02;        // lockstep: the host's sample period
   std::string record;        // packet record file; "" = none

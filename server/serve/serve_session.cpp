@@ -42,6 +42,8 @@ ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& opti
     transport_ = make_tty_transport(io_, options.attach, baud);
   } else if (!options.tcp.empty()) {
     transport_ = make_tcp_transport(io_, options.tcp);
+  } else if (!options.rfc2217.empty()) {
+    transport_ = make_rfc2217_transport(io_, options.rfc2217, baud, "hilbench " + device_->plant_name());
   } else {
     transport_ = make_pty_transport(io_, options_.link, baud);
   }
@@ -69,7 +71,11 @@ std::string ServeSession::start() {
     pump();
   }
   transport_->start({[this](std::int64_t t) { on_opened(t); }, [this](std::int64_t t) { on_closed(t); },
-                     [this](std::span<const std::uint8_t> b, std::int64_t t) { on_received(b, t); }});
+                     [this](std::span<const std::uint8_t> b, std::int64_t t) { on_received(b, t); },
+                     [this](std::int64_t) {
+                       std::lock_guard lock(mutex_);
+                       apply_pending_open();
+                     }});
   const long baud = device_->engine().baud();
   return "ready " + transport_->describe() + " (" + device_->plant_name() + ", " + (line_->follows_host() ? "auto, " : "") +
          std::to_string(baud) + " baud)" + (http_ ? " http " + http_->endpoint() : "") + (control_ ? " control " + control_->endpoint() : "");
@@ -116,6 +122,7 @@ nlohmann::json ServeSession::stats_json() {
   j["baud_garbled_bytes"] = line_->garbled_bytes();
   const auto mismatch = line_->mismatched_host_baud();
   j["host_baud_mismatch"] = mismatch ? nlohmann::json(*mismatch) : nlohmann::json(nullptr);
+  if (auto t = transport_->stats(); !t.is_null()) j["transport"] = std::move(t);
   if (control_ || http_) {
     j["control_requests"] = dispatcher_.requests();
     j["control_refused"] = dispatcher_.refused();
@@ -195,7 +202,7 @@ void ServeSession::on_opened(std::int64_t mono) {
     // a moment, or at once when its first bytes or its close arrive. Wall time only: the simulated time
     // and the bytes are the same either way.
     pending_open_mono_ = mono;
-    open_settle_timer_.expires_after(std::chrono::milliseconds(100));
+    open_settle_timer_.expires_after(transport_->open_settle_timeout());
     open_settle_timer_.async_wait([this](const boost::system::error_code& ec) {
       if (ec) return;
       std::lock_guard settle_lock(mutex_);

@@ -28,8 +28,15 @@ FirmwareRunOptions parse_firmware_options(const cli::ParsedOptions& o) {
     throw cli::UsageError("hilbench firmware: --role: expected device or controller, got '" + role + "'");
   }
   f.plant = o.get("plant");
-  if (o.has("link") && o.has("attach")) throw cli::UsageError("hilbench firmware: --link and --attach are alternatives; give one");
+  if ((o.has("link") ? 1 : 0) + (o.has("attach") ? 1 : 0) + (o.has("rfc2217") ? 1 : 0) > 1) {
+    throw cli::UsageError("hilbench firmware: --link, --attach and --rfc2217 are alternatives; give one");
+  }
   if (auto v = o.find("attach")) f.attach = *v;
+  if (auto v = o.find("rfc2217")) {
+    // A remote host in front of the board's MCU; a controller firmware is itself the host.
+    if (f.role != FirmwareRole::device) throw cli::UsageError("hilbench firmware: --rfc2217 serves the board's port: it needs --role device");
+    f.rfc2217 = *v;
+  }
   f.link = o.has("link") ? o.get("link") : "./" + (f.role == FirmwareRole::device ? f.plant : std::string("controller")) + ".tty";
   const std::string clock = o.get("clock");
   if (clock == "real") {
@@ -42,7 +49,7 @@ FirmwareRunOptions parse_firmware_options(const cli::ParsedOptions& o) {
   f.in_process = o.has("in-process");
   if (f.in_process) {
     if (f.role != FirmwareRole::controller) throw cli::UsageError("hilbench firmware: --in-process is for --role controller (the device it talks to)");
-    if (o.has("link") || o.has("attach")) throw cli::UsageError("hilbench firmware: --in-process has no tty: drop --link/--attach");
+    if (o.has("link") || o.has("attach") || o.has("rfc2217")) throw cli::UsageError("hilbench firmware: --in-process has no tty: drop --link/--attach/--rfc2217");
   }
   for (const char* key : {"boot-ms", "seed", "record"}) {
     if (o.has(key) && !f.in_process) throw cli::UsageError(std::string("hilbench firmware: --") + key + " sets the in-process device: give --in-process");
@@ -88,7 +95,7 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
     .name = "firmware",
     .summary = "run unmodified AVR firmware (.elf/.hex) in simavr, wired to the plant",
     .required = {"elf"},
-    .alternatives = {{"elf", "hex"}, {"link", "attach", "in-process"}},
+    .alternatives = {{"elf", "hex"}, {"link", "attach", "rfc2217", "in-process"}},
     .description =
         "Runs the image in simavr with UART0 bridged to a new pty (--link) or an existing tty (--attach).\n"
         "Role device: the firmware is the board's MCU; an AS5600 answers on the TWI bus at 0x36, D5's\n"
@@ -108,6 +115,7 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"plant", "NAME", "plant preset or JSON (role device, or the in-process device)", "aeroshield"},
                 {"link", "PATH", "symlink to the new pty's slave (default ./<plant>.tty, ./controller.tty)", ""},
                 {"attach", "TTY", "use an existing serial device (e.g. a `hilbench serve` link) instead of a pty", ""},
+                {"rfc2217", "HOST:PORT", "role device: serve the board's port to one RFC 2217 client (pyserial rfc2217://)", ""},
                 {"clock", "MODE", "real or lockstep", "real"},
                 {"ts", "S", "lockstep: host period", "0.02"},
                 {"group", "BYTES", "lockstep: bytes per host command", "4"},

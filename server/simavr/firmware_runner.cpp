@@ -284,7 +284,13 @@ int run_firmware(const FirmwareRunOptions& options) {
   boost::asio::io_context io;
   std::unique_ptr<SerialTransport> transport;
   if (!options.in_process) {
-    transport = options.attach.empty() ? make_pty_transport(io, options.link, options.baud) : make_tty_transport(io, options.attach, options.baud);
+    if (!options.rfc2217.empty()) {
+      transport = make_rfc2217_transport(io, options.rfc2217, options.baud, "hilbench firmware " + options.plant);
+    } else if (!options.attach.empty()) {
+      transport = make_tty_transport(io, options.attach, options.baud);
+    } else {
+      transport = make_pty_transport(io, options.link, options.baud);
+    }
   }
   Simulation sim(options, image, transport.get());
 

@@ -30,6 +30,7 @@ struct FirmwareRunOptions {
   std::string plant = "aeroshield";
   std::string link;    // a new pty with this symlink ...
   std::string attach;  // ... or an existing tty
+  std::string rfc2217;  // ... or one RFC 2217 client at HOST:PORT (role device)
   long baud = 250000;  // termios speed of our end of the pty/tty (the firmware sets its own UART speed)
   ClockMode clock = ClockMode::real;
   double ts_s = 0.02;            // lockstep: host period

@@ -1,7 +1,8 @@
 #pragma once
 // Where the device's UART bytes go: a pty we create (the default), an existing tty (--attach), or one
-// TCP client at a time (--tcp, like ser2net raw mode). Reads run on the Boost.Asio io_context; write()
+// TCP client at a time (--tcp, like ser2net raw mode; --rfc2217, Telnet with COM-PORT-OPTION). Reads run on the Boost.Asio io_context; write()
 // may be called from the real-time thread and never blocks.
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include <boost/asio/io_context.hpp>
+#include <nlohmann/json.hpp>
 
 namespace hilbench {
 
@@ -18,6 +20,9 @@ struct TransportHandlers {
   std::function<void(std::int64_t mono_ns)> closed;   // the host went away
   // Bytes from the host, timestamped (CLOCK_MONOTONIC) as soon as the read completed.
   std::function<void(std::span<const std::uint8_t>, std::int64_t mono_ns)> received;
+  // The host has finished opening (RFC 2217: its last purge after raising DTR), where the transport can tell;
+  // see open_seen_before_host_is_ready().
+  std::function<void(std::int64_t mono_ns)> host_ready = {};
 };
 
 class SerialTransport {
@@ -40,11 +45,18 @@ class SerialTransport {
   // when the host's open(2) returns, and pyserial then still configures the port and flushes its input
   // (tcflush) at the end of its open(). Bytes written in that window are lost to the host.
   [[nodiscard]] virtual bool open_seen_before_host_is_ready() const { return false; }
+  // How long such a host may take to finish opening when it gives no host_ready.
+  [[nodiscard]] virtual std::chrono::milliseconds open_settle_timeout() const { return std::chrono::milliseconds(100); }
+  // The transport's own counters for the stopped line (null: none).
+  [[nodiscard]] virtual nlohmann::json stats() const { return nullptr; }
   virtual void stop() = 0;
 };
 
 [[nodiscard]] std::unique_ptr<SerialTransport> make_pty_transport(boost::asio::io_context& io, const std::string& link, long baud);
 [[nodiscard]] std::unique_ptr<SerialTransport> make_tty_transport(boost::asio::io_context& io, const std::string& device, long baud);
 [[nodiscard]] std::unique_ptr<SerialTransport> make_tcp_transport(boost::asio::io_context& io, const std::string& host_port);
+// device_baud answers a client's speed request before it has set one; signature answers SIGNATURE.
+[[nodiscard]] std::unique_ptr<SerialTransport> make_rfc2217_transport(boost::asio::io_context& io, const std::string& host_port,
+                                                                      long device_baud, const std::string& signature);
 
 }  // namespace hilbench

@@ -2,7 +2,9 @@
 // the time it became readable by the host minus its modelled arrival, and the server's own write time
 // minus the model; plus the mean host cycle (command write -> 24th byte read), at 115200 and 250000
 // baud, with and without a CPU hog on the other core.
-// Usage: bench_timing [CYCLES] [--control-poll] [--dashboard]
+// Usage: bench_timing [CYCLES] [--control-poll] [--dashboard] [--transports]
+// --transports: instead, the same host loop at 250000 baud over each transport in one run: the pty,
+// raw TCP (--tcp) and RFC 2217 (--rfc2217, DTR raised by hand, Telnet's doubled 0xFF undone), loopback.
 // --dashboard: the web dashboard streams state at 100 Hz over a WebSocket to a connected client all
 // through each run (the client decodes every frame, as the page does).
 // First it measures the floor the OS sets: a bare pty pair, one real-time thread writing one byte at an
@@ -20,6 +22,7 @@
 #include <thread>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +31,7 @@
 #include "support/control_client.hpp"
 #include "support/serial_host.hpp"
 #include "support/serve_process.hpp"
+#include "support/tcp_client.hpp"
 #include "support/temp_dir.hpp"
 #include "util/csv_table.hpp"
 #include "util/quantiles.hpp"
@@ -49,16 +53,37 @@ struct RunResult {
 // (a poll() wake-up takes tens of microseconds, more than the 40 µs between bytes at 250000 baud).
 // Spinning from the moment of the write would be wrong in another way: the kernel work that moves the
 // command from the pty slave to the master is queued on the writer's CPU and would wait for the spinner.
-double read_reply(int fd, std::uint8_t* out, std::size_t n, std::int64_t spin_from_ns) {
+// telnet: the stream doubles 0xFF (RFC 2217); n counts the data bytes.
+double read_reply(int fd, std::uint8_t* out, std::size_t n, std::int64_t spin_from_ns, bool telnet = false) {
   sleep_until_ns(spin_from_ns, 0);
   std::size_t got = 0;
+  bool half_iac = false;
+  std::uint8_t raw[64];
   const std::int64_t give_up = monotonic_ns() + 1'000'000'000;
   while (monotonic_ns() < give_up) {
-    const ssize_t r = ::read(fd, out + got, n - got);
-    if (r > 0) got += static_cast<std::size_t>(r);
+    const ssize_t r = ::read(fd, raw, std::min(sizeof raw, n - got));
+    for (ssize_t i = 0; i < r; ++i) {
+      if (telnet && raw[i] == 0xFF && !half_iac) {
+        half_iac = true;
+        continue;
+      }
+      half_iac = false;
+      out[got++] = raw[i];
+    }
     if (got == n) return static_cast<double>(monotonic_ns()) * 1e-9;
   }
   return static_cast<double>(monotonic_ns()) * 1e-9;
+}
+
+enum class Transport { pty, tcp, rfc2217 };
+
+const char* transport_name(Transport t) {
+  switch (t) {
+    case Transport::pty: return "pty";
+    case Transport::tcp: return "tcp";
+    case Transport::rfc2217: return "rfc2217";
+  }
+  return "?";
 }
 
 // A busy-looping child process (the "CPU hog" load) for as long as it lives.
@@ -121,11 +146,15 @@ Quantiles pty_floor(int samples, double period_s, bool hog) {
   return summarize(late_us);
 }
 
-RunResult run(long baud, int cycles, double period_s, bool hog, bool control_poll, bool dashboard) {
+RunResult run(long baud, int cycles, double period_s, bool hog, bool control_poll, bool dashboard,
+              Transport transport = Transport::pty) {
   TempDir dir;
   const CpuHog busy(hog);
-  std::vector<std::string> args{"--link", (dir / "dev.tty").string(), "--boot-ms", "100", "--baud", "auto", "--record",
-                                 (dir / "rec.csv").string()};
+  // On the pty the device follows the speed the host sets; a socket has none, so the device is told.
+  std::vector<std::string> args{"--boot-ms", "100", "--record", (dir / "rec.csv").string()};
+  if (transport == Transport::pty) args.insert(args.end(), {"--link", (dir / "dev.tty").string(), "--baud", "auto"});
+  if (transport == Transport::tcp) args.insert(args.end(), {"--tcp", "127.0.0.1:0", "--baud", std::to_string(baud)});
+  if (transport == Transport::rfc2217) args.insert(args.end(), {"--rfc2217", "127.0.0.1:0", "--baud", std::to_string(baud)});
   if (control_poll) args.insert(args.end(), {"--control", "127.0.0.1:0"});
   if (dashboard) args.insert(args.end(), {"--http", "127.0.0.1:0", "--http-rate", "100"});
   ServeProcess server(args);
@@ -162,8 +191,28 @@ RunResult run(long baud, int cycles, double period_s, bool hog, bool control_pol
       }
     });
   }
-  SerialHost host(server.link(), baud);
-  open_and_boot(host);
+  // The host's end: the pty opened like a serial port, or a socket (raw, or Telnet with DTR raised).
+  std::optional<SerialHost> serial;
+  std::optional<TcpClient> socket;
+  int fd = -1;
+  const bool telnet = transport == Transport::rfc2217;
+  if (transport == Transport::pty) {
+    serial.emplace(server.link(), baud);
+    open_and_boot(*serial);
+    fd = serial->fd();
+  } else {
+    socket.emplace(port_of(server.link()));
+    if (telnet) {
+      (void)socket->receive(15);  // the server's option offers
+      const std::uint8_t dtr_on[] = {0xFF, 0xFA, 44, 5, 8, 0xFF, 0xF0};
+      socket->send(dtr_on);
+      (void)socket->receive(7);  // its answer
+    }
+    std::uint8_t boot[46];
+    fd = socket->fd();
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
+    (void)read_reply(fd, boot, sizeof boot, monotonic_ns(), telnet);  // banner and boot packet
+  }
   std::vector<double> host_read_s, cycle_ms;
   std::uint8_t reply[24];
   const float u = 20.0f;
@@ -175,8 +224,8 @@ RunResult run(long baud, int cycles, double period_s, bool hog, bool control_pol
     sleep_until_ns(next, 0);
     const std::int64_t t0_ns = monotonic_ns();
     const double t0 = static_cast<double>(t0_ns) * 1e-9;
-    if (::write(host.fd(), &u, 4) != 4) break;
-    const double t1 = read_reply(host.fd(), reply, 24, t0_ns + expected_cycle_ns - 250'000);
+    if (::write(fd, &u, 4) != 4) break;
+    const double t1 = read_reply(fd, reply, 24, t0_ns + expected_cycle_ns - 250'000, telnet);
     host_read_s.push_back(t1);
     cycle_ms.push_back((t1 - t0) * 1e3);
   }
@@ -223,6 +272,26 @@ int main(int argc, char** argv) {
     dashboard = dashboard || std::string(argv[i]) == "--dashboard";
   }
   const double period_s = 0.005;
+  if (std::find(argv + 1, argv + argc, std::string("--transports")) != argv + argc) {
+    std::printf("bench_timing --transports: %d commands per run at a %.0f ms host period, 250000 baud, loopback; last "
+                "reply byte, microseconds\n", cycles, period_s * 1e3);
+    const Quantiles floor = pty_floor(cycles, period_s, false);
+    std::printf("OS floor, bare pty: one byte written -> readable p50/p99/p99.9/max %6.1f %6.1f %7.1f %8.1f\n", floor.p50,
+                floor.p99, floor.p999, floor.max);
+    std::printf("%-10s %11s | %-32s | %-32s\n", "transport", "cycle mean", "host readable - model p50/p99/p99.9/max",
+                "server write - model p50/p99/p99.9/max");
+    for (int round = 0; round < 2; ++round) {
+      for (const Transport t : {Transport::pty, Transport::tcp, Transport::rfc2217}) {
+        const RunResult r = run(250000, cycles, period_s, false, false, false, t);
+        std::printf("%-10s %8.3f ms | %6.1f %6.1f %7.1f %8.1f       | %6.1f %6.1f %7.1f %8.1f   %s\n", transport_name(t),
+                    r.cycle_ms.mean, r.host_late_us.p50, r.host_late_us.p99, r.host_late_us.p999, r.host_late_us.max,
+                    r.server_late_us.p50, r.server_late_us.p99, r.server_late_us.p999, r.server_late_us.max,
+                    r.realtime ? "SCHED_FIFO" : "normal priority");
+        std::fflush(stdout);
+      }
+    }
+    return 0;
+  }
   std::printf("bench_timing: %d commands per run at a %.0f ms host period%s%s; last reply byte, microseconds\n", cycles,
               period_s * 1e3, control_poll ? ", control client polling state at 100 Hz" : "",
               dashboard ? ", dashboard WebSocket streaming at 100 Hz" : "");

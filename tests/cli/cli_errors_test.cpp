@@ -70,7 +70,7 @@ TEST(CliHelp, EveryCommandsUsageLineNamesEveryOptionOfItsTable) {
     EXPECT_GT(options, 0u);
   }
   const ProcessResult serve = run_hilbench({"serve", "--help"});
-  EXPECT_NE(serve.out.find("[--link PATH | --attach TTY | --tcp HOST:PORT]"), std::string::npos) << serve.out;
+  EXPECT_NE(serve.out.find("[--link PATH | --attach TTY | --tcp HOST:PORT | --rfc2217 HOST:PORT]"), std::string::npos) << serve.out;
   EXPECT_EQ(run_hilbench({"sim", "--help"}).out.rfind("usage: hilbench sim --plant NAME --input FILE.csv [--dt S]", 0), 0u);
 }
 

@@ -19,6 +19,8 @@ endfunction()
 
 hilbench_firmware_test(DeviceSketch.BannerBootEcho test_device_sketch.py 90
                        DeviceSketch.test_banner_boot_packet_and_bit_exact_echo_in_real_time)
+hilbench_firmware_test(DeviceSketch.RemoteHostOverRfc2217 test_device_sketch.py 90
+                       DeviceSketch.test_a_remote_host_opens_the_firmware_over_rfc2217)
 hilbench_firmware_test(DeviceSketch.BusAndWireTimingMatchTheSeed test_device_sketch.py 120
                        DeviceSketch.test_bus_and_wire_timing_match_the_seed_in_simulated_time)
 hilbench_firmware_test(DeviceSketch.PidSettlesLikeServe test_device_sketch.py 200

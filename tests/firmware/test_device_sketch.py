@@ -56,6 +56,24 @@ class DeviceSketch(unittest.TestCase):
         self.assertEqual(fw.stopped["uart_rx_bytes"], 4 * len(payloads))
         self.assertGreater(fw.stopped["i2c_reads"], len(payloads))
 
+    def test_a_remote_host_opens_the_firmware_over_rfc2217(self):
+        # `--rfc2217`: pyserial's rfc2217:// client in front of the real sketch; raising DTR in open()
+        # resets the AVR (the banner follows), and the echo is bit-exact through Telnet's 0xFF doubling.
+        with firmware("aeroshield_mcu.elf", "--rfc2217", "127.0.0.1:0", link=False) as fw:
+            url = fw.ready.split()[1]
+            self.assertTrue(url.startswith("rfc2217://127.0.0.1:"), fw.ready)
+            host = AeroShieldHost(timeout=2.0, banner_timeout=15.0)
+            boot = host.open(url)
+            self.assertEqual(boot.dt, 0)
+            payloads = [struct.pack("<f", u) for u in (0.0, 12.5, 33.3)] + [bytes.fromhex("ff00ff3f"), bytes.fromhex("12ffff41")]
+            for payload in payloads:
+                raw_command(host, payload)
+                self.assertEqual(host.last_raw[8:12], payload, f"echo of {payload.hex()}")
+            host.close()
+            fw.stop()
+        self.assertEqual(fw.stopped["resets"], 2, "power-on plus DTR raised by the client's open")
+        self.assertEqual(fw.stopped["uart_rx_bytes"], 4 * len(payloads))
+
     def test_bus_and_wire_timing_match_the_seed_in_simulated_time(self):
         # The sketch built for 115200 baud (the seed's measurement), in lockstep: simulated time only, so
         # the numbers are the firmware's own and the same on any machine. The AS5600 read is timed on the

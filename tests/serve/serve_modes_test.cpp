@@ -1,8 +1,5 @@
 // Lockstep determinism, recording, and the other transports (--attach on a socat pty pair, --tcp).
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +11,7 @@
 
 #include "serve_fixture.hpp"
 #include "support/run_process.hpp"
+#include "support/tcp_client.hpp"
 #include "util/csv_table.hpp"
 
 namespace hilbench::test {
@@ -136,48 +134,25 @@ TEST(ServeTcp, OneClientAtATimeWithResetOnConnect) {
   // "ready socket://127.0.0.1:PORT -> tcp (...)"
   const std::string link = server.link();
   ASSERT_EQ(link.rfind("socket://127.0.0.1:", 0), 0u) << link;
-  const int port = std::stoi(link.substr(link.rfind(':') + 1));
+  const int port = port_of(link);
   ASSERT_GT(port, 0);
-  const auto connect_client = [&] {
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<std::uint16_t>(port));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return -1;
-    return fd;
-  };
-  const auto read_n = [](int fd, std::size_t n) {
-    std::string out;
-    char buffer[256];
-    while (out.size() < n) {
-      timeval tv{5, 0};
-      setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-      const ssize_t got = recv(fd, buffer, std::min(sizeof buffer, n - out.size()), 0);
-      if (got <= 0) break;
-      out.append(buffer, static_cast<std::size_t>(got));
-    }
-    return out;
-  };
   for (int round = 0; round < 2; ++round) {
-    const int fd = connect_client();
-    ASSERT_GE(fd, 0);
-    EXPECT_EQ(read_n(fd, 22), "--- MCU starting ---\r\n");
-    EXPECT_EQ(read_n(fd, 24).size(), 24u);
+    TcpClient client(port);
+    ASSERT_TRUE(client.connected());
+    EXPECT_EQ(client.receive(22), "--- MCU starting ---\r\n");
+    EXPECT_EQ(client.receive(24).size(), 24u);
     if (round == 0) {
-      const int second = connect_client();  // refused while the first is connected: closed at once
-      char c;
-      EXPECT_EQ(recv(second, &c, 1, 0), 0);
-      close(second);
+      TcpClient second(port);  // refused while the first is connected: closed at once
+      EXPECT_TRUE(second.closed_by_peer());
     }
     const float u = 33.0f;
-    send(fd, &u, 4, 0);
-    const std::string reply = read_n(fd, 24);
+    client.send(std::span(reinterpret_cast<const std::uint8_t*>(&u), 4));
+    const std::string reply = client.receive(24);
     ASSERT_EQ(reply.size(), 24u);
     float echo = 0;
     std::memcpy(&echo, reply.data() + 8, 4);
     EXPECT_EQ(echo, 33.0f);
-    close(fd);
+    client.close();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   EXPECT_EQ(server.stop(), 0);
@@ -235,6 +210,11 @@ TEST(ServeCli, BadOptionsAreOneLineErrors) {
            {{"serve", "--link", "/", "--boot-ms", "1"}, "--link /: exists and is not a symlink"},
            {{"serve", "--attach", "/nonexistent/tty"}, "--attach /nonexistent/tty"},
            {{"serve", "--tcp", "127.0.0.1:99999"}, "--tcp: '99999' is not a port number"},
+           {{"serve", "--rfc2217", "127.0.0.1:99999"}, "--rfc2217: '99999' is not a port number"},
+           {{"serve", "--rfc2217", "not-an-ip:5000"}, "--rfc2217: 'not-an-ip' is not an IP address"},
+           {{"serve", "--tcp", "127.0.0.1:0", "--rfc2217", "127.0.0.1:0"}, "--link, --attach, --tcp and --rfc2217 are alternatives"},
+           {{"firmware", "--elf", "x.elf", "--role", "controller", "--rfc2217", "127.0.0.1:0"},
+            "--rfc2217 serves the board's port: it needs --role device"},
            {{"serve", "--pwm", "wrap"}, "--pwm: expected saturate or avr"},
            {{"serve", "--plant", "balboa-seed002-firmware", "--clock", "lockstep", "--tcp", "127.0.0.1:0"},
             "--clock lockstep: protocol 'balboa-text' takes no commands"}}) {

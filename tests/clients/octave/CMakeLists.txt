@@ -23,3 +23,5 @@ octave_client_test(ShortPacketIsAnError short_packet_test.m -- --baud auto --con
 octave_client_test(TimeoutIsAnError timeout_test.m -- --baud auto --fault rx_drop:p=1)
 # pid_angle.m with paced = false: 18 simulated seconds in about a second of wall time.
 octave_client_test(PidSettlesInLockstep pid_lockstep_test.m -- --clock lockstep --ts 0.02 --baud auto)
+# The same example over the network: AeroShieldHost('tcp://...') with tcpclient against serve --tcp.
+octave_client_test(PidLoopSettlesOverTcp pid_tcp_test.m --tcp -- --baud 250000)

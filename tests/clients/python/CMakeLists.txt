@@ -20,3 +20,8 @@ endforeach()
 hilbench_pyclient_test(TcpSocketUrl.HostApi test_tcp_socket_url.py 90 TcpSocketUrl.test_host_api_over_socket_url)
 hilbench_pyclient_test(TcpSocketUrl.LoggerExample test_tcp_socket_url.py 90 TcpSocketUrl.test_logger_example_over_socket_url)
 hilbench_pyclient_test(Layout test_layout.py 60)
+foreach(case banner_boot_packet_and_a_thousand_exact_echoes a_speed_change_garbles_as_on_a_pty_and_baud_auto_follows_it
+             dtr_raised_resets_and_a_host_that_keeps_it_low_gets_no_reset lockstep_boots_once_the_clients_open_is_done
+             pid_example_settles_through_an_rfc2217_url)
+  hilbench_pyclient_test(Rfc2217Url.${case} test_rfc2217_url.py 120 Rfc2217Url.test_${case})
+endforeach()

@@ -28,16 +28,17 @@ HILBENCH = None  # set by main() from argv[1]
 
 
 class Server(HilbenchProcess):
-    """`hilbench serve` with a pty link (default) or --tcp, as a context manager
+    """`hilbench serve` with a pty link (default), --tcp or --rfc2217, as a context manager
     (tests/support/hilbench_process.py: SIGINT stop, `stopped` counters, link and directory checks)."""
 
-    def __init__(self, *args, tcp=False, boot_ms=100, control=False):
-        opts = ["--boot-ms", str(boot_ms), "--no-realtime"] + (["--tcp", "127.0.0.1:0"] if tcp else [])
+    def __init__(self, *args, tcp=False, rfc2217=False, boot_ms=100, control=False):
+        opts = ["--boot-ms", str(boot_ms), "--no-realtime"] + (["--tcp", "127.0.0.1:0"] if tcp else []) + \
+            (["--rfc2217", "127.0.0.1:0"] if rfc2217 else [])
         if control:
             opts += ["--control", "127.0.0.1:0"]
-        super().__init__(HILBENCH, "serve", *opts, *args, link=not tcp, prefix="hilbench-pyclient-",
+        super().__init__(HILBENCH, "serve", *opts, *args, link=not (tcp or rfc2217), prefix="hilbench-pyclient-",
                          stop_timeout_s=20)
-        self.url = None           # the link path, or socket://127.0.0.1:PORT, once ready
+        self.url = None           # the link path, socket://127.0.0.1:PORT or rfc2217://..., once ready
         self.control_port = None  # with control=True, once ready
 
     def start(self):
