@@ -69,6 +69,45 @@ add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(clients/cpp)
 
+# Installing (`cmake --install build --prefix P`, or the .deb from `cpack -G DEB`): the executable, the
+# fixtures it reads (found beside it, core/fixtures_path.cpp), the C++ client and control-math libraries
+# with their headers, and a CMake package: find_package(hilbench) in another build gives hilbench::client,
+# hilbench::controllers and hilbench_add_scenarios() (clients/cmake/hilbenchConfig.cmake.in).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(HILBENCH_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hilbench)
+set(HILBENCH_INSTALL_FIXTURES ${CMAKE_INSTALL_DATADIR}/hilbench/fixtures)
+install(TARGETS hilbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS hilbench_core hilbench_control_math hilbench_client EXPORT hilbenchTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hilbench/core FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY control_math/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hilbench/control_math FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY clients/cpp/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hilbench/client
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "examples" EXCLUDE)
+install(DIRECTORY fixtures/ DESTINATION ${HILBENCH_INSTALL_FIXTURES})
+install(EXPORT hilbenchTargets NAMESPACE hilbench:: DESTINATION ${HILBENCH_INSTALL_CMAKEDIR})
+configure_package_config_file(clients/cmake/hilbenchConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/hilbenchConfig.cmake
+                              INSTALL_DESTINATION ${HILBENCH_INSTALL_CMAKEDIR}
+                              PATH_VARS CMAKE_INSTALL_BINDIR HILBENCH_INSTALL_FIXTURES)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hilbenchConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hilbenchConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/hilbenchConfigVersion.cmake
+        DESTINATION ${HILBENCH_INSTALL_CMAKEDIR})
+
+# `cpack -G DEB` in the build tree: a Debian package of the same files. Stripped (the RelWithDebInfo
+# binary is 170 MB with its debug information); dependencies from dpkg-shlibdeps.
+set(CPACK_PACKAGE_NAME hilbench)
+set(CPACK_PACKAGE_VENDOR "hilbench")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "hardware-in-the-loop test bench that is a pendulum lab device")
+set(CPACK_PACKAGE_CONTACT "hilbench maintainers <hilbench@localhost>")
+set(CPACK_GENERATOR DEB)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

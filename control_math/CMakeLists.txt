@@ -16,5 +16,7 @@ add_library(hilbench_control_math STATIC
   swing_up.cpp
   balboa_rocky_host.cpp
 )
-target_include_directories(hilbench_control_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(hilbench_control_math PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..> $<INSTALL_INTERFACE:include/hilbench>)
+# find_package(hilbench) gives it as hilbench::controllers.
+set_target_properties(hilbench_control_math PROPERTIES EXPORT_NAME controllers)
 target_link_libraries(hilbench_control_math PUBLIC hilbench_core Eigen3::Eigen)

@@ -9,7 +9,9 @@ add_library(hilbench_core STATIC
   fixtures_path.cpp
   termios_speed.cpp
 )
-target_include_directories(hilbench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# Headers as "core/...": the repository root in the build tree, include/hilbench once installed.
+target_include_directories(hilbench_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..> $<INSTALL_INTERFACE:include/hilbench>)
+set_target_properties(hilbench_core PROPERTIES EXPORT_NAME core)
 target_compile_definitions(hilbench_core PRIVATE HILBENCH_FIXTURES_DIR="${HILBENCH_FIXTURES_DIR}")
 target_link_libraries(hilbench_core PUBLIC nlohmann_json::nlohmann_json)
 # termios_speed.cpp includes <asm/termbits.h>, which cannot share a translation unit with <termios.h>.

@@ -12,8 +12,24 @@
 
 namespace hilbench {
 
+namespace {
+
+// PREFIX/share/hilbench/fixtures beside an installed PREFIX/bin/hilbench (`cmake --install`, the .deb), so
+// an installed bench needs no source tree; empty for a binary in a build tree.
+std::filesystem::path installed_fixtures() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const std::filesystem::path dir = exe.parent_path().parent_path() / "share" / "hilbench" / "fixtures";
+  return std::filesystem::is_directory(dir, ec) ? dir : std::filesystem::path{};
+}
+
+}  // namespace
+
 std::filesystem::path fixtures_dir() {
   if (const char* env = std::getenv("HILBENCH_FIXTURES"); env != nullptr && *env != '\0') return env;
+  static const std::filesystem::path installed = installed_fixtures();
+  if (!installed.empty()) return installed;
   return HILBENCH_FIXTURES_DIR;
 }
 

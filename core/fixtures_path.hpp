@@ -5,8 +5,9 @@
 
 namespace hilbench {
 
-// The fixtures directory (plant presets, protocol layouts, scenarios): $HILBENCH_FIXTURES if set, else the
-// source tree's fixtures/ recorded at configure time.
+// The fixtures directory (plant presets, protocol layouts, scenarios): $HILBENCH_FIXTURES if set, else
+// PREFIX/share/hilbench/fixtures beside an installed PREFIX/bin executable, else the source tree's
+// fixtures/ recorded at configure time.
 [[nodiscard]] std::filesystem::path fixtures_dir();
 
 // A fixture named on the command line or in a file: a preset name (fixtures/FOLDER/NAME.json) or a path

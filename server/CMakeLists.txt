@@ -84,10 +84,13 @@ add_library(hilbench_server OBJECT
   scenario/external_host.cpp
   scenario/listening_host.cpp
   scenario/junit_writer.cpp
+  scenario/suite_shards.cpp
+  scenario/junit_merge.cpp
   scenario/plot_writer.cpp
   scenario/run_outputs.cpp
   commands/run_command.cpp
   commands/suite_command.cpp
+  commands/junit_merge_command.cpp
   commands/replay_command.cpp
 )
 target_include_directories(hilbench_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)

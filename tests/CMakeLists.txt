@@ -52,7 +52,7 @@ hilbench_test(test_serve serve/serve_protocol_test.cpp serve/serve_bad_input_tes
 hilbench_test(test_furuta plant/furuta_seed000_test.cpp cli/linearize_lqr_test.cpp)
 hilbench_test(test_furuta_seed001 plant/furuta_seed001_test.cpp)
 hilbench_test(test_furuta_seed004 plant/furuta_seed004_test.cpp)
-hilbench_test(test_scenario scenario/scenario_cli_test.cpp scenario/metrics_test.cpp)
+hilbench_test(test_scenario scenario/scenario_cli_test.cpp scenario/metrics_test.cpp scenario/suite_shards_test.cpp)
 hilbench_test(test_balboa plant/balboa_seed002_test.cpp serve/balboa_text_firmware_test.cpp serve/balboa_serve_test.cpp serve/balboa_rocky_host.cpp)
 hilbench_test(test_balance REAL_TIME serve/pty_balance_test.cpp serve/true_state_monitor.cpp serve/furuta_lqr_host.cpp serve/balboa_rocky_host.cpp)
 target_link_libraries(test_balance PRIVATE hilbench_client)  # its PeriodicTimer
@@ -92,3 +92,10 @@ endif()
 
 # Unmodified AVR firmware in simavr (only when simavr and the AVR toolchain are installed).
 add_subdirectory(firmware)
+
+# Installing: cmake --install into a temporary prefix (used by an out-of-tree CMake project and run with no
+# source tree behind it), the .deb from cpack, and pip's install of the Python client into a venv.
+add_test(NAME Install.PrefixPackageAndPip COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.py
+                                                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(Install.PrefixPackageAndPip PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS "script;install"
+                     ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)

@@ -11,7 +11,9 @@ add_library(hilbench_client STATIC
   step_metrics.cpp
   pid_steps.cpp
 )
-target_include_directories(hilbench_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(hilbench_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hilbench/client>)
+# find_package(hilbench) gives it as hilbench::client.
+set_target_properties(hilbench_client PROPERTIES EXPORT_NAME client)
 target_link_libraries(hilbench_client PUBLIC hilbench_control_math PRIVATE hilbench_core)
 
 foreach(example aeroshield_pid aeroshield_step)

@@ -148,7 +148,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
   s.file = file;
   if (!j.is_object()) fail_at(where, "expected a JSON object");
   reject_unknown_keys(j, {"name", "description", "plant", "overrides", "initial", "boot_state", "clock", "duration_s", "boot_ms", "seed",
-                "controller", "events", "assert", "plot"}, root);
+                "controller", "events", "assert", "plot", "tags"}, root);
   s.name = require_string(j, "name", root);
   if (s.name.empty() || s.name.find_first_of("/ \t\n") != std::string::npos) fail_at(where + ": name", "expected a non-empty name without '/' or spaces");
   if (j.contains("description")) s.description = require_string(j, "description", root);
@@ -217,6 +217,18 @@ Scenario load_scenario(const std::filesystem::path& file) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!p[i].is_string()) fail_at(where + ": plot[" + std::to_string(i) + "]", "expected a signal name");
       s.plot.push_back(p[i].get<std::string>());
+    }
+  }
+  if (j.contains("tags")) {
+    // Labels for `hilbench suite --tag / --exclude-tag` (e.g. "aeroshield", "slow", "real-clock").
+    const auto& t = j.at("tags");
+    if (!t.is_array()) fail_at(where + ": tags", "expected an array of tag names");
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (!t[i].is_string() || t[i].get<std::string>().empty() ||
+          t[i].get<std::string>().find_first_of(" ,\t\n") != std::string::npos) {
+        fail_at(where + ": tags[" + std::to_string(i) + "]", "expected a tag name without spaces or commas");
+      }
+      s.tags.push_back(t[i].get<std::string>());
     }
   }
   return s;

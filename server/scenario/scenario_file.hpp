@@ -62,6 +62,7 @@ struct Scenario {
   std::vector<Event> events;                       // sorted by at_s (stable)
   std::vector<Assertion> assertions;
   std::vector<std::string> plot;                   // extra signals to plot besides the asserted ones
+  std::vector<std::string> tags;                   // for `hilbench suite --tag / --exclude-tag`
 };
 
 // Reads and checks the structure; ConfigError "FILE: PATH: what" on the first problem.

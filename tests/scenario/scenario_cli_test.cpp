@@ -5,6 +5,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -29,7 +30,9 @@ std::string read(const fs::path& file) {
 TEST(ScenarioSuite, ShippedSuitePassesWithTwoJobsAndTheJUnitFileHasOneTestcaseEach) {
   TempDir dir;
   const auto junit = dir / "junit.xml";
-  const auto r = run_hilbench({"suite", scenarios().string(), "-j", "2", "--junit", junit.string(), "--out", (dir / "runs").string(), "--no-plot"});
+  // --shard 1/1: the whole suite even on a CI runner whose shard variables are set.
+  const auto r = run_hilbench({"suite", scenarios().string(), "-j", "2", "--junit", junit.string(), "--out", (dir / "runs").string(),
+                               "--no-plot", "--shard", "1/1"});
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(scenarios())) files += e.path().extension() == ".json";
@@ -172,6 +175,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "plant: protocol 'balboa-text' takes no commands"},
         BadFile{"listening to a device that takes commands", "/controller", R"({"type": "listen", "period_s": 0.02})",
                 "controller.type: listen is for a device that takes no commands and prints text lines; protocol 'aeroshield' takes commands"},
+        BadFile{"tags that are not a list", "/tags", "\"slow\"", "tags: expected an array of tag names"},
+        BadFile{"a tag with a space", "/tags", R"(["real clock"])", "tags[0]: expected a tag name without spaces or commas"},
         BadFile{"unknown integrator", "/overrides", R"({"integrator": {"method": "euler"}})",
                 "overrides.integrator.method: expected \"cvode\", \"arkode\" or \"rk4\", got \"euler\""}),
     [](const ::testing::TestParamInfo<BadFile>& info) {
@@ -179,6 +184,130 @@ INSTANTIATE_TEST_SUITE_P(
       for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
       return name;
     });
+
+// The PASS lines' scenario names of a suite run's stdout.
+std::set<std::string> passed(const std::string& out) {
+  std::set<std::string> names;
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("PASS ", 0) == 0) names.insert(line.substr(5, line.find(' ', 5) - 5));
+  }
+  return names;
+}
+
+TEST(ScenarioSuite, ShardsRunDisjointSharesThatTogetherAreTheSuiteAndRecordTheirDurations) {
+  TempDir dir;
+  const fs::path suite = dir / "suite";
+  fs::create_directories(suite);
+  const std::vector<std::string> stems{"aeroshield-pid-steps", "aeroshield-torque-pulse", "furuta-lqr-balance",
+                                       "balboa-held-wheel-steps"};
+  for (const auto& stem : stems) fs::copy_file(scenarios() / (stem + ".json"), suite / (stem + ".json"));
+  const std::string durations = (dir / "durations.json").string();
+  std::set<std::string> all;
+  std::size_t total = 0;
+  std::vector<std::string> reports;
+  for (const char* shard : {"1/2", "2/2"}) {
+    reports.push_back((dir / ("junit-" + std::to_string(reports.size() + 1) + ".xml")).string());
+    const auto r = run_hilbench({"suite", suite.string(), "--shard", shard, "--no-plot", "--out", (dir / "runs").string(),
+                                 "--durations-out", durations, "--junit", reports.back()});
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find(std::string("shard ") + shard + " (from --shard): "), std::string::npos) << r.out;
+    const auto mine = passed(r.out);
+    total += mine.size();
+    all.insert(mine.begin(), mine.end());
+  }
+  EXPECT_EQ(total, stems.size());  // disjoint ...
+  EXPECT_EQ(all.size(), stems.size());  // ... and together the suite (names from each result.json)
+  const auto times = nlohmann::json::parse(read(durations));
+  EXPECT_EQ(times.size(), stems.size()) << times.dump();  // each shard's times merged into one file
+  // The shards' reports as one, read back by a real XML parser.
+  const std::string merged = (dir / "junit.xml").string();
+  const auto m = run_hilbench({"junit-merge", merged, reports[0], reports[1], "--expect-tests", "4"});
+  ASSERT_EQ(m.exit_code, 0) << m.out << m.err;
+  EXPECT_NE(m.out.find("junit-merge: 2 files, 2 suites, 4 tests, 0 failures, 0 errors"), std::string::npos) << m.out;
+  const auto check = run_process({"/usr/bin/python3", "-c",
+                                  "import sys, xml.etree.ElementTree as E\n"
+                                  "r = E.parse(sys.argv[1]).getroot()\n"
+                                  "assert r.tag == 'testsuites' and r.get('tests') == '4', r.attrib\n"
+                                  "print(sorted(c.get('name') for c in r.iter('testcase')))\n",
+                                  merged});
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  for (const auto& stem : stems) EXPECT_NE(check.out.find("'" + stem + "'"), std::string::npos) << check.out;
+  const auto short_count = run_hilbench({"junit-merge", merged, reports[0], "--expect-tests", "4"});
+  EXPECT_EQ(short_count.exit_code, 2);
+  EXPECT_NE(short_count.err.find("tests in the reports, expected 4 (a shard missing or run twice?)"), std::string::npos) << short_count.err;
+  const auto missing_report = run_hilbench({"junit-merge", (dir / "x.xml").string(), reports[0], (dir / "nosuch.xml").string()});
+  EXPECT_EQ(missing_report.exit_code, 2);
+  EXPECT_NE(missing_report.err.find("nosuch.xml: cannot read it"), std::string::npos) << missing_report.err;
+  EXPECT_FALSE(fs::exists(dir / "x.xml"));
+  std::ofstream(dir / "broken.xml") << "<testsuites>\n<testsuite>\n";
+  const auto broken = run_hilbench({"junit-merge", (dir / "x.xml").string(), (dir / "broken.xml").string()});
+  EXPECT_EQ(broken.exit_code, 2);
+  EXPECT_NE(broken.err.find("broken.xml:"), std::string::npos) << broken.err;
+  EXPECT_NE(broken.err.find("invalid XML"), std::string::npos) << broken.err;
+  // Balanced by those times, from a Kubernetes Indexed Job's variable; both shares still the suite.
+  std::size_t balanced = 0;
+  for (const char* index : {"0", "1"}) {
+    const auto r = run_process({"/usr/bin/env", std::string("JOB_COMPLETION_INDEX=") + index, hilbench_binary(), "suite",
+                                suite.string(), "--shard-total", "2", "--durations", durations, "--no-plot", "--out",
+                                (dir / "runs2").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("(from JOB_COMPLETION_INDEX and --shard-total): "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("balanced by past durations"), std::string::npos) << r.out;
+    balanced += passed(r.out).size();
+  }
+  EXPECT_EQ(balanced, stems.size());
+  // Bazel's shard variables, and its status file touched.
+  const fs::path status = dir / "shard-status";
+  const auto bazel = run_process({"/usr/bin/env", "TEST_SHARD_INDEX=0", "TEST_TOTAL_SHARDS=4",
+                                  "TEST_SHARD_STATUS_FILE=" + status.string(), hilbench_binary(), "suite", suite.string(),
+                                  "--no-plot", "--out", (dir / "runs3").string()});
+  EXPECT_EQ(bazel.exit_code, 0) << bazel.out << bazel.err;
+  EXPECT_TRUE(fs::exists(status));
+  // A count that is missing is an error naming what to give.
+  const auto missing = run_process({"/usr/bin/env", "JOB_COMPLETION_INDEX=0", hilbench_binary(), "suite", suite.string()});
+  EXPECT_EQ(missing.exit_code, 2) << missing.out << missing.err;
+  EXPECT_NE(missing.err.find("give --shard-total N or HILBENCH_SHARDS"), std::string::npos) << missing.err;
+}
+
+TEST(ScenarioSuite, TagsSelectScenariosAndRepeatRunsEachNTimesReportingEveryRun) {
+  TempDir dir;
+  const fs::path suite = dir / "suite";
+  fs::create_directories(suite);
+  const std::vector<std::pair<std::string, std::vector<std::string>>> tagged{
+      {"aeroshield-pid-steps", {"aeroshield", "fast"}}, {"furuta-lqr-balance", {"furuta", "fast"}},
+      {"aeroshield-torque-pulse", {"aeroshield"}}};
+  for (const auto& [stem, tags] : tagged) {
+    nlohmann::json j = nlohmann::json::parse(read(scenarios() / (stem + ".json")));
+    j["tags"] = tags;
+    std::ofstream(suite / (stem + ".json")) << j.dump(2);
+  }
+  const auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"suite", suite.string(), "--no-plot", "--out", (dir / "runs").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_hilbench(args);
+  };
+  auto r = run({"--tag", "fast"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(passed(r.out), (std::set<std::string>{"aeroshield-pid-steps", "furuta-lqr-balance"})) << r.out;
+  EXPECT_NE(r.out.find("tags: 2 of 3 scenarios selected"), std::string::npos) << r.out;
+  r = run({"--tag", "aeroshield", "--exclude-tag", "fast"});
+  EXPECT_EQ(passed(r.out), (std::set<std::string>{"aeroshield-torque-pulse"})) << r.out;
+  r = run({"--tag", "furuta", "--tag", "nosuch"});  // any of the tags
+  EXPECT_EQ(passed(r.out), (std::set<std::string>{"furuta-lqr-balance"})) << r.out;
+
+  const auto junit = dir / "repeat.xml";
+  r = run({"--tag", "furuta", "--repeat", "3", "--junit", junit.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (const char* k : {"#1", "#2", "#3"}) EXPECT_NE(r.out.find(std::string("PASS furuta-lqr-balance ") + k), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("repeat: 3 runs of each of 1 scenarios; 0 flaky"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("suite: 3 runs, 3 passed"), std::string::npos) << r.out;
+  for (const char* k : {"1", "2", "3"}) EXPECT_TRUE(fs::exists(dir / "runs" / "furuta-lqr-balance" / (std::string("repeat-") + k) / "result.json"));
+  const std::string xml = read(junit);
+  std::size_t cases = 0;
+  for (auto at = xml.find("<testcase "); at != std::string::npos; at = xml.find("<testcase ", at + 1)) ++cases;
+  EXPECT_EQ(cases, 3u) << xml;
+}
 
 }  // namespace
 }  // namespace hilbench::test
