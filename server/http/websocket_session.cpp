@@ -8,6 +8,8 @@ namespace websocket = boost::beast::websocket;
 namespace {
 // Replies to a page that never reads would pile up; past this many the page is disconnected.
 constexpr std::size_t kMaxQueuedReplies = 256;
+// How much of a message one read takes at most.
+constexpr std::size_t kReadPiece = 16 * 1024;
 }  // namespace
 
 WebSocketSession::WebSocketSession(std::shared_ptr<DashboardServer::Core> core, boost::asio::ip::tcp::socket socket)
@@ -19,7 +21,11 @@ void WebSocketSession::start(beast::http::request<beast::http::string_body> requ
   auto timeouts = websocket::stream_base::timeout::suggested(beast::role_type::server);
   timeouts.keep_alive_pings = true;
   ws_.set_option(timeouts);
-  ws_.read_message_max(DashboardServer::kMaxMessage);
+  // The message limit is enforced in read_next(), not by beast: beast closes an oversized message's
+  // connection while the rest of it is still arriving, and its teardown stops reading at the first
+  // synchronous read (boostorg/beast#1373), so the socket is closed with unread data, the kernel sends a
+  // reset and the peer may never read the close frame (1009) telling it why.
+  ws_.read_message_max(0);  // no limit of its own
   ws_.text(true);
   auto self = shared_from_this();
   ws_.async_accept(request, [this, self](const beast::error_code& ec) {
@@ -40,8 +46,17 @@ void WebSocketSession::start(beast::http::request<beast::http::string_body> requ
 
 void WebSocketSession::read_next() {
   auto self = shared_from_this();
-  ws_.async_read(buffer_, [this, self](const beast::error_code& ec, std::size_t) {
+  // A message is read piece by piece; past the limit the rest is read and dropped (memory stays bounded),
+  // and when it ends the connection is closed with 1009 by the closing handshake, which lets the peer
+  // read the reason before the socket goes.
+  ws_.async_read_some(buffer_, kReadPiece, [this, self](const beast::error_code& ec, std::size_t) {
     if (ec || core_->stopped) return fail();
+    if (buffer_.size() > DashboardServer::kMaxMessage) {
+      oversized_ = true;
+      buffer_.consume(buffer_.size());
+    }
+    if (!ws_.is_message_done()) return read_next();
+    if (oversized_) return close_too_big();
     const bool text = ws_.got_text();
     std::string message = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
@@ -144,5 +159,17 @@ void WebSocketSession::fail() {
 }
 
 void WebSocketSession::close() { fail(); }
+
+void WebSocketSession::close_too_big() {
+  if (closed_) return;
+  closed_ = true;  // no new writes; one in flight finishes first (beast orders the close after it)
+  core_->forget(this);
+  auto self = shared_from_this();
+  ws_.async_close(websocket::close_reason(websocket::close_code::too_big, "message over the dashboard's limit"),
+                  [this, self](const beast::error_code&) {
+                    beast::error_code ignored;
+                    beast::get_lowest_layer(ws_).socket().close(ignored);
+                  });
+}
 
 }  // namespace hilbench

@@ -30,10 +30,13 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
   void on_message(const std::string& text);
   void write_next();
   void fail();
+  // The message in progress went over DashboardServer::kMaxMessage: the closing handshake with 1009.
+  void close_too_big();
 
   std::shared_ptr<DashboardServer::Core> core_;
   boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
   boost::beast::flat_buffer buffer_;
+  bool oversized_ = false;  // the message being read went over the limit (its rest is dropped)
   struct Outgoing {
     std::shared_ptr<const std::string> text;
     bool is_frame;

@@ -56,7 +56,12 @@ WebSocketClient::~WebSocketClient() {
 
 void WebSocketClient::send_text(const std::string& text) {
   ws_.text(true);
-  ws_.write(boost::asio::buffer(text));
+  // The server may close the connection while a long message is still being written (a message over its
+  // limit is answered with close 1009 as soon as the header says how long it is): that is not the
+  // client's error to raise here; what the server sent is read by next().
+  beast::error_code ec;
+  ws_.write(boost::asio::buffer(text), ec);
+  last_write_error_ = ec;
 }
 
 void WebSocketClient::send_binary(const std::string& bytes) {

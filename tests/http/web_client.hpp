@@ -27,6 +27,7 @@ class WebSocketClient {
  public:
   explicit WebSocketClient(int port, const std::string& target = "/ws");
   ~WebSocketClient();
+  // Writes one text message; a connection the server closed meanwhile is not an exception (write_error()).
   void send_text(const std::string& text);
   void send_binary(const std::string& bytes);
   // The next message, or nullopt after timeout_s (or when the server closed the connection).
@@ -37,6 +38,7 @@ class WebSocketClient {
   nlohmann::json request(nlohmann::json body, double timeout_s = 5.0);
   [[nodiscard]] bool closed() const { return closed_; }
   [[nodiscard]] unsigned close_code() const { return close_code_; }
+  [[nodiscard]] const boost::system::error_code& write_error() const { return last_write_error_; }
 
  private:
   boost::asio::io_context io_;
@@ -44,6 +46,7 @@ class WebSocketClient {
   int next_id_ = 1;
   bool closed_ = false;
   unsigned close_code_ = 0;
+  boost::system::error_code last_write_error_;
 };
 
 }  // namespace hilbench::test
