@@ -31,6 +31,9 @@ add_library(hilbench_server OBJECT
   device/device_options.cpp
   device/device_spec.cpp
   device/device.cpp
+  device/record_header.cpp
+  rerun/record_file.cpp
+  rerun/record_rerun.cpp
   ${HILBENCH_EMULATED_SOURCES}
   realtime/realtime_thread.cpp
   realtime/tx_scheduler.cpp
@@ -92,6 +95,7 @@ add_library(hilbench_server OBJECT
   commands/suite_command.cpp
   commands/junit_merge_command.cpp
   commands/replay_command.cpp
+  commands/rerun_command.cpp
 )
 target_include_directories(hilbench_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(hilbench_server PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -52,6 +52,7 @@ hilbench_test(test_serve serve/serve_protocol_test.cpp serve/serve_bad_input_tes
 hilbench_test(test_furuta plant/furuta_seed000_test.cpp cli/linearize_lqr_test.cpp)
 hilbench_test(test_furuta_seed001 plant/furuta_seed001_test.cpp)
 hilbench_test(test_furuta_seed004 plant/furuta_seed004_test.cpp)
+hilbench_test(test_rerun rerun/record_rerun_test.cpp)
 hilbench_test(test_scenario scenario/scenario_cli_test.cpp scenario/metrics_test.cpp scenario/suite_shards_test.cpp)
 hilbench_test(test_balboa plant/balboa_seed002_test.cpp serve/balboa_text_firmware_test.cpp serve/balboa_serve_test.cpp serve/balboa_rocky_host.cpp)
 hilbench_test(test_balance REAL_TIME serve/pty_balance_test.cpp serve/true_state_monitor.cpp serve/furuta_lqr_host.cpp serve/balboa_rocky_host.cpp)

@@ -7,6 +7,7 @@
 #include "core/text.hpp"
 #include "mcu/device_firmware.hpp"
 #include "plant/integrator_settings.hpp"
+#include "record_header.hpp"
 
 namespace hilbench {
 
@@ -65,6 +66,8 @@ nlohmann::json Device::describe() const {
 std::unique_ptr<Device> build_device(DeviceSpec spec, const DeviceOptions& options, const std::filesystem::path& record,
                                      RecordTimebase timebase) {
   refuse_foreign_options(spec, options);
+  // The plant as its file gave it (the integrator override is among the options, reapplied by a rerun).
+  nlohmann::json header = record.empty() ? nlohmann::json() : record_header(spec, options);
   if (!options.integrator.empty()) {
     nlohmann::json merged = to_json(spec.plant.integrator);
     merged.merge_patch(options.integrator);
@@ -111,7 +114,8 @@ std::unique_ptr<Device> build_device(DeviceSpec spec, const DeviceOptions& optio
   device->engine_settings_ = std::move(engine_settings);
   if (!record.empty()) {
     device->recorder_ = std::make_unique<PacketRecorder>(record, device->spec_.protocol, device->engine_->record_columns(), timebase.wall_epoch_ns,
-                                                         timebase.model_epoch_ns);
+                                                         timebase.model_epoch_ns, std::move(header));
+    device->engine_->set_input_sink(device->recorder_.get());
   }
   return device;
 }

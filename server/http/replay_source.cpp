@@ -55,7 +55,7 @@ ReplaySource::ReplaySource(const std::filesystem::path& file, double speed, bool
     if (format_ == Format::record) {
       if (name == "time") in_telemetry = true;  // every binary layout starts with the loop's micros()
       if (name == "cmd_arrival_model_s") in_telemetry = false;
-      if (name == "packet" || name == "rx_hex" || name.ends_with("_wall_s") || name.ends_with("_model_s")) continue;
+      if (name == "packet" || name == "rx_hex" || name == "tx_hex" || name.ends_with("_wall_s") || name.ends_with("_model_s")) continue;
       if (name == "boot") {
         boot_column_ = c;
         continue;

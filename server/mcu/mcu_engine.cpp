@@ -30,8 +30,46 @@ McuEngine::McuEngine(const ProtocolSpec& protocol, std::unique_ptr<DeviceFirmwar
   tx_.set_byte_time(byte_time_);
 }
 
+const char* engine_input_name(EngineInput::Kind kind) {
+  switch (kind) {
+    case EngineInput::Kind::power_on: return "power_on";
+    case EngineInput::Kind::host_opened: return "open";
+    case EngineInput::Kind::host_closed: return "close";
+    case EngineInput::Kind::reset: return "reset";
+    case EngineInput::Kind::receive: return "rx";
+    case EngineInput::Kind::receive_lockstep: return "rx_lockstep";
+    case EngineInput::Kind::listen_until: return "listen";
+    case EngineInput::Kind::set_baud: return "baud";
+    case EngineInput::Kind::edit: return "edit";
+  }
+  return "?";
+}
+
+void McuEngine::journal(EngineInput::Kind kind, BenchNs t, std::span<const std::uint8_t> bytes, BenchNs seen_wall, long baud) {
+  if (input_sink_ == nullptr) return;
+  EngineInput in;
+  in.kind = kind;
+  in.t = t;
+  in.horizon = horizon_;
+  in.bytes.assign(bytes.begin(), bytes.end());
+  in.seen_wall = seen_wall;
+  in.baud = baud;
+  input_sink_->input(in);
+}
+
+void McuEngine::journal_edit(nlohmann::json edit, BenchNs t) {
+  if (input_sink_ == nullptr) return;
+  EngineInput in;
+  in.kind = EngineInput::Kind::edit;
+  in.t = t;
+  in.horizon = horizon_;
+  in.edit = std::move(edit);
+  input_sink_->input(in);
+}
+
 void McuEngine::set_baud(long baud) {
   if (baud <= 0 || baud == baud_) return;
+  journal(EngineInput::Kind::set_baud, sim_now_, {}, 0, baud);
   baud_ = baud;
   byte_time_ = byte_time_ns(baud);
   tx_.set_byte_time(byte_time_);
@@ -62,22 +100,34 @@ std::optional<BenchNs> McuEngine::next_event_time() const {
 }
 
 void McuEngine::power_on(BenchNs t) {
+  journal(EngineInput::Kind::power_on, t);
+  power_on_now(t);
+}
+
+void McuEngine::power_on_now(BenchNs t) {
   powered_ = true;
-  reset(t);
+  reset_now(t);
 }
 
 void McuEngine::host_opened(BenchNs t) {
+  journal(EngineInput::Kind::host_opened, t);
   // The USB-serial bridge pulses DTR when a host opens the port; the Uno's auto-reset circuit turns
   // that into a reset. Without it (--no-reset-on-open) the MCU just keeps running.
-  if ((options_.reset_on_open && firmware_->resets_on_host_open()) || !powered_) power_on(t);
+  if ((options_.reset_on_open && firmware_->resets_on_host_open()) || !powered_) power_on_now(t);
 }
 
 void McuEngine::host_closed(BenchNs t) {
+  journal(EngineInput::Kind::host_closed, t);
   run_until(t);
   // Nothing resets: the MCU keeps its buffers and keeps running, as the real board does.
 }
 
 void McuEngine::reset(BenchNs t) {
+  journal(EngineInput::Kind::reset, t);
+  reset_now(t);
+}
+
+void McuEngine::reset_now(BenchNs t) {
   // Finish what happened before the reset, then drop everything in flight.
   run_until(t);
   sim_now_ = std::max(sim_now_, t);
@@ -106,6 +156,7 @@ void McuEngine::reset(BenchNs t) {
 }
 
 void McuEngine::run_until(BenchNs t) {
+  horizon_ = std::max(horizon_, t);
   while (!events_.empty() && events_.begin()->first <= t) {
     // Lockstep has no clock but the host's bytes: a timed loop must not run ahead of them.
     if (lockstep() && events_.begin()->second.kind == Event::Kind::tick && events_.begin()->first > lockstep_horizon_) break;
@@ -116,6 +167,7 @@ void McuEngine::run_until(BenchNs t) {
 }
 
 void McuEngine::listen_until(BenchNs t) {
+  journal(EngineInput::Kind::listen_until, t);
   lockstep_horizon_ = std::max(lockstep_horizon_, t);
   run_until(t);
 }
@@ -242,6 +294,7 @@ void McuEngine::deliver(const RxByte& byte) {
 }
 
 void McuEngine::receive(std::span<const std::uint8_t> bytes, BenchNs wire_start, BenchNs seen_wall) {
+  journal(EngineInput::Kind::receive, wire_start, bytes, seen_wall);
   std::uint32_t offset = 0;
   ++chunk_serial_;
   for (const std::uint8_t b : bytes) {
@@ -252,6 +305,7 @@ void McuEngine::receive(std::span<const std::uint8_t> bytes, BenchNs wire_start,
 }
 
 void McuEngine::receive_lockstep(std::span<const std::uint8_t> bytes, BenchNs seen_wall) {
+  journal(EngineInput::Kind::receive_lockstep, 0, bytes, seen_wall);
   // The host is assumed to start command k (k = 1, 2, ...) exactly k·ts after the boot packet; bytes
   // are grouped by count, so the same byte stream always gets the same times however the OS chunks it.
   const BenchNs period = from_seconds(options_.lockstep_ts_s);

@@ -19,6 +19,7 @@
 
 #include "core/jitter_spec.hpp"
 #include "device_firmware.hpp"
+#include "engine_input.hpp"
 #include "faults/fault_set.hpp"
 #include "packet_record.hpp"
 #include "protocol/packet_codec.hpp"
@@ -87,6 +88,12 @@ class McuEngine final : private McuPorts {
 
   void set_baud(long baud);
   void set_faults(const FaultSet* faults) { faults_ = faults; }
+  // Every input from now on is also handed to `sink` (a packet record's journal); nullptr: none.
+  void set_input_sink(EngineInputSink* sink) { input_sink_ = sink; }
+  // An edit of the device from outside the wire at bench time t, for the journal (the caller applies it).
+  void journal_edit(nlohmann::json edit, BenchNs t);
+  // The largest time run_until has been asked to reach (see engine_input.hpp).
+  [[nodiscard]] BenchNs horizon() const { return horizon_; }
   [[nodiscard]] long baud() const { return baud_; }
   [[nodiscard]] bool lockstep() const { return options_.lockstep_ts_s > 0.0; }
   // Whether a host opening the port resets this MCU: the board resets on DTR (an Uno; a native-USB 32U4
@@ -111,6 +118,10 @@ class McuEngine final : private McuPorts {
   [[nodiscard]] const FaultSet& faults() const override;
   BenchNs serial_write(std::span<const std::uint8_t> bytes, BenchNs t) override;
 
+  void journal(EngineInput::Kind kind, BenchNs t, std::span<const std::uint8_t> bytes = {}, BenchNs seen_wall = 0, long baud = 0);
+  void power_on_now(BenchNs t);
+  void reset_now(BenchNs t);
+
   struct Event {
     enum class Kind { setup_step, serial_begin, loop_cycle, tick } kind;
     std::size_t step = 0;
@@ -130,6 +141,8 @@ class McuEngine final : private McuPorts {
   RandomSource rng_;
   JitterSpec poll_delay_;
   const FaultSet* faults_ = nullptr;
+  EngineInputSink* input_sink_ = nullptr;
+  BenchNs horizon_ = 0;
   LiveSpec live_poll_delay_{Fault::loop_jitter};
   long baud_;
   BenchNs byte_time_;

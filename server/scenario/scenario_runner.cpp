@@ -88,6 +88,11 @@ ScenarioRunner::ScenarioRunner(Scenario scenario, RunOptions options)
 ScenarioRunner::~ScenarioRunner() = default;
 
 ServeSession& ScenarioRunner::start_session(ServeOptions options, std::unique_ptr<SerialTransport> transport) {
+  // The run's packet record, beside its trace: enough to rerun it anywhere (`hilbench rerun`).
+  if (!options_.out_dir.empty()) {
+    std::filesystem::create_directories(options_.out_dir);
+    options.record = (options_.out_dir / "record.csv").string();
+  }
   session_ = std::make_unique<ServeSession>(io_, options, std::move(transport));
   apply_state(scenario_.boot_state);  // before the MCU boots (and zeroes or calibrates its sensors)
   (void)session_->start();
@@ -215,7 +220,7 @@ void ScenarioRunner::apply_state(const std::map<std::string, double>& values) {
     const SignalRef& ref = catalog_.resolve(name, "");
     x[ref.column - col_state_] = value / ref.scale;
   }
-  plant.edit_state(x);
+  session_->place_plant(x);
 }
 
 std::map<std::string, double> ScenarioRunner::counters() {

@@ -109,15 +109,6 @@ void write_durations(const std::string& file, const Durations& durations) {
   if (!out) throw ConfigError(file + ": cannot write the durations file");
 }
 
-std::uint64_t stable_hash(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (const unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 std::vector<std::size_t> assign_shards(const std::vector<std::string>& names, std::size_t count,
                                        const Durations& durations) {
   std::vector<std::size_t> shard(names.size(), 0);

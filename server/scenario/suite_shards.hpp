@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "core/stable_hash.hpp"
+
 namespace hilbench::scenario {
 
 struct ShardChoice {
@@ -45,7 +47,6 @@ void write_durations(const std::string& file, const Durations& durations);
 [[nodiscard]] std::vector<std::size_t> assign_shards(const std::vector<std::string>& names, std::size_t count,
                                                      const Durations& durations);
 
-// FNV-1a, 64-bit: the same on every machine and standard library (std::hash is not).
-[[nodiscard]] std::uint64_t stable_hash(const std::string& text);
+using hilbench::stable_hash;  // core/stable_hash.hpp: a new scenario never moves the others
 
 }  // namespace hilbench::scenario

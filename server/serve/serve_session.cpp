@@ -137,7 +137,7 @@ double ServeSession::plant_now_s() {
   // In real-clock mode the engine may already have integrated a little ahead (a reply being computed);
   // an edit then takes effect from there. In lockstep "now" is simulated time.
   PlantSimulator& plant = device_->plant();
-  const double now = to_seconds(clock_->present(device_->engine()));
+  const double now = to_seconds(edit_present_ ? *edit_present_ : clock_->present(device_->engine()));
   if (now > plant.time()) plant.advance_to(now);
   return plant.time();
 }
@@ -176,7 +176,26 @@ nlohmann::json ServeSession::state() {
 
 nlohmann::json ServeSession::control(const nlohmann::json& request) {
   std::lock_guard lock(mutex_);
-  return run_control_command(request, *this);
+  McuEngine& engine = device_->engine();
+  // The request's present, read once: the edit happens there, and the journal says so, so that a rerun
+  // (which has no wall) makes it at the same instant.
+  const BenchNs present = clock_->present(engine);
+  edit_present_ = present;
+  struct Done {
+    std::optional<BenchNs>& present;
+    ~Done() { present.reset(); }
+  } done{edit_present_};
+  nlohmann::json reply = run_control_command(request, *this);
+  // A look changes nothing; every other accepted request is an input of the device. (A reset and a
+  // garbage burst also reach the engine as its own inputs; a rerun does not repeat those.)
+  if (request.at("cmd") != "state") engine.journal_edit({{"control", request}}, present);
+  return reply;
+}
+
+void ServeSession::place_plant(std::span<const double> x) {
+  std::lock_guard lock(mutex_);
+  device_->plant().edit_state(x);
+  device_->engine().journal_edit({{"state", std::vector<double>(x.begin(), x.end())}}, clock_->present(device_->engine()));
 }
 
 BenchNs ServeSession::reset_mcu() {

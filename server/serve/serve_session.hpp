@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 
 #include <boost/asio/io_context.hpp>
@@ -53,6 +54,8 @@ class ServeSession final : private ControlTarget {
   [[nodiscard]] PlantSimulator& plant() { return device_->plant(); }
   [[nodiscard]] const McuEngine& engine() const { return device_->engine(); }
   [[nodiscard]] const ProtocolSpec& protocol() const { return device_->protocol(); }
+  // Places the plant in the true state x now (a scenario's boot and initial state), as a journaled input.
+  void place_plant(std::span<const double> x);
   // Lockstep, for a host that only listens to a device without commands: runs the device up to bench
   // time t (McuEngine::listen_until) and writes what it printed to the transport.
   void listen_until(std::int64_t t);
@@ -85,6 +88,7 @@ class ServeSession final : private ControlTarget {
   // Lockstep on a pty: the host's open is handled once it has settled (see on_opened).
   boost::asio::steady_timer open_settle_timer_;
   std::optional<std::int64_t> pending_open_mono_;
+  std::optional<BenchNs> edit_present_;  // the present of the control request being handled
   ControlDispatcher dispatcher_;  // every control request, from the channel or the dashboard
   std::unique_ptr<ControlServer> control_;
   std::unique_ptr<DashboardServer> http_;

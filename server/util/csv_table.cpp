@@ -43,6 +43,11 @@ CsvTable parse_csv(const std::string& text, const std::string& source) {
   while (std::getline(in, line)) {
     ++number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (line.front() == '#') {
+      if (line.back() == '\r') line.pop_back();
+      table.comments.emplace_back(number, std::move(line));
+      continue;
+    }
     auto cells = split_line(line);
     if (!have_header) {
       table.header = std::move(cells);

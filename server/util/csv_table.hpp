@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hilbench {
@@ -13,13 +14,16 @@ struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::size_t> line_numbers;     // 1-based file line of each row
+  // Lines starting with '#' (a packet record's header and journal), with their line numbers, in order.
+  std::vector<std::pair<std::size_t, std::string>> comments;
 
   [[nodiscard]] std::size_t column(const std::string& name) const;  // ConfigError if absent
   // Every cell of the column as a finite number; ConfigError "file:LINE: column 'c': 'x' is not a number".
   [[nodiscard]] std::vector<double> numeric_column(const std::string& name) const;
 };
 
-// Reads a comma-separated file with a header line. Blank lines are skipped; CRLF is accepted.
+// Reads a comma-separated file with a header line. Blank lines are skipped, '#' lines kept aside in
+// `comments`; CRLF is accepted.
 [[nodiscard]] CsvTable read_csv(const std::filesystem::path& path);
 [[nodiscard]] CsvTable parse_csv(const std::string& text, const std::string& source);
 

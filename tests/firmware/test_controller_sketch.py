@@ -5,8 +5,6 @@ AeroShield, like plugging the boards together), waits for its banner and boot pa
 at 20 ms over the serial line. The device's own record shows the pendulum settling at each reference
 (30 deg, then 50 deg from 6 s), and every command echoed bit for bit. With --in-process the emulated device
 runs in the same process on simavr's clock instead, in lockstep: the same loop, deterministic."""
-import csv
-import io
 import json
 import os
 import struct
@@ -16,6 +14,7 @@ import unittest
 
 import firmware_fixture
 from firmware_fixture import Process, image, run_hilbench, serve
+from hilbench_client import PacketRecord, read_record  # firmware_fixture puts clients/python on the path
 
 TOL_DEG = 2.0
 
@@ -32,12 +31,11 @@ class ControllerSketch(unittest.TestCase):
                     time.sleep(0.5)
                     if os.path.exists(os.path.join(device.dir, "device.csv")):
                         with open(os.path.join(device.dir, "device.csv")) as f:
-                            if sum(1 for _ in f) > 610:
+                            if sum(1 for line in f if not line.startswith("#")) > 610:
                                 break
                 controller.stop()
             device.stop()
-            with open(os.path.join(device.dir, "device.csv"), newline="") as f:
-                rows = [r for r in csv.DictReader(f) if r["boot"] == "0" and r["delivered"] == "1"]
+            rows = read_record(os.path.join(device.dir, "device.csv")).packets()
         self.assertGreater(len(rows), 500, "the controller sent a command every 20 ms")
         self.assertEqual(device.stopped["nonfinite_commands"], 0, "the controller never sent NaN/Inf")
         self.assertEqual(controller.stopped["resets"], 1, "the controller board boots once; the device resets")
@@ -73,12 +71,15 @@ class ControllerSketch(unittest.TestCase):
                 self.assertTrue(result.stdout.startswith("ready in-process aeroshield device"), result.stdout)
                 stopped = json.loads(result.stdout.splitlines()[-1][len("stopped "):])
                 with open(record, newline="") as f:
-                    records.append(f.read())
+                    # Line 1, the header, says when the record was made; everything after it is the run.
+                    records.append(f.read().split("\n", 1)[1])
+                rerun = run_hilbench("rerun", record, timeout=120)
+                self.assertEqual(rerun.returncode, 0, rerun.stdout + rerun.stderr)
         self.assertEqual(records[0], records[1], "lockstep: the same run twice gives the same record")
         device = stopped["device"]
         self.assertEqual(device["nonfinite_commands"], 0)
         self.assertEqual(device["framing_suspect"], 0, "each command arrives as one burst")
-        rows = [r for r in csv.DictReader(io.StringIO(records[0])) if r["boot"] == "0" and r["delivered"] == "1"]
+        rows = PacketRecord(records[0]).packets()
         # 0.8 s of device boot, then a command every 20 ms of the controller's millis(): 12.2 s of them.
         self.assertTrue(600 <= len(rows) <= 615, len(rows))
         t0 = int(rows[0]["time"])

@@ -43,8 +43,9 @@ const std::map<std::string, std::set<std::string>> kServerAllowed{
     {"http", {"transport", "util"}},             // the dashboard's server
     {"serve", {"control", "device", "faults", "http", "mcu", "realtime", "transport", "util"}},
     {"scenario", {"serve", "device", "faults", "mcu", "transport", "util"}},
+    {"rerun", {"device", "mcu", "serve", "util"}},  // a packet record replayed: the device rebuilt, control requests made again
     {"simavr", {"cli", "device", "emulated", "faults", "mcu", "realtime", "transport", "util"}},
-    {"commands", {"cli", "control", "device", "emulated", "faults", "http", "mcu", "realtime", "scenario", "serve", "simavr", "transport", "util"}},
+    {"commands", {"cli", "control", "device", "emulated", "faults", "http", "mcu", "realtime", "rerun", "scenario", "serve", "simavr", "transport", "util"}},
 };
 
 // The directories an include is looked up in, after the including file's own: the targets' include paths.

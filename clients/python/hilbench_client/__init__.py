@@ -3,6 +3,7 @@ from .errors import (EchoMismatchError, HostError, LayoutError, NoBannerError, P
                      ShortPacketError)
 from .host import AeroShieldHost
 from .layout import Layout, load as load_layout
+from .record import PacketRecord, read_record
 
 __all__ = ["AeroShieldHost", "Layout", "load_layout", "HostError", "PortError", "NoBannerError",
-           "ShortPacketError", "ReplyTimeoutError", "EchoMismatchError", "LayoutError"]
+           "ShortPacketError", "ReplyTimeoutError", "EchoMismatchError", "LayoutError", "PacketRecord", "read_record"]

@@ -25,3 +25,6 @@ foreach(case banner_boot_packet_and_a_thousand_exact_echoes a_speed_change_garbl
              pid_example_settles_through_an_rfc2217_url)
   hilbench_pyclient_test(Rfc2217Url.${case} test_rfc2217_url.py 120 Rfc2217Url.test_${case})
 endforeach()
+foreach(case lockstep_pid_record_reruns_and_each_change_is_named real_clock_record_with_control_requests_reruns_identically)
+  hilbench_pyclient_test(Rerun.${case} test_rerun.py 120 Rerun.test_${case})
+endforeach()

@@ -5,10 +5,12 @@ field is, bit for bit, the command sent, as seen both by the client and by the s
 import csv
 import os
 import struct
+import subprocess
 import unittest
 
 import serve_fixture
 from serve_fixture import Server, run_example
+from hilbench_client import read_record
 
 STEPS = (30.0, 60.0, 45.0)
 STEP_S = 6.0
@@ -37,8 +39,13 @@ class PidLoop(unittest.TestCase):
             self.assertIn("PASS", result.stdout)
             with open(out_prefix + ".csv", newline="") as f:
                 rows = list(csv.DictReader(f))
-            with open(os.path.join(server.dir, "server.csv"), newline="") as f:
-                record = list(csv.DictReader(f))
+            record = read_record(os.path.join(server.dir, "server.csv")).rows
+            # The record of this real-clock run is enough to reproduce it: rerun replays it with no
+            # host and no wall clock and gets every packet bit for bit.
+            rerun = subprocess.run([serve_fixture.HILBENCH, "rerun", os.path.join(server.dir, "server.csv")],
+                                   capture_output=True, text=True, timeout=120)
+            self.assertEqual(rerun.returncode, 0, rerun.stdout + rerun.stderr)
+            self.assertIn("packets identical (real-clock record of plant aeroshield", rerun.stdout)
 
         expected = int(round(len(STEPS) * STEP_S / 0.02))
         # Pacing may skip a sample on a loaded machine, never add one.
