@@ -9,7 +9,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$here"
 
 build_packages=(cmake make g++ lld pkg-config libeigen3-dev libboost-dev libsundials-dev nlohmann-json3-dev libgtest-dev)
-test_packages=(python3 python3-serial python3-matplotlib python3-venv python3-setuptools python3-wheel dpkg-dev socat octave octave-instrument-control gnuplot-nox libsimavr-dev gcc-avr avr-libc arduino-core-avr chromium)
+test_packages=(python3 python3-serial python3-matplotlib python3-venv python3-setuptools python3-wheel dpkg-dev socat octave octave-instrument-control gnuplot-nox libsimavr-dev gcc-avr avr-libc arduino-core-avr gdb-avr gtkwave xvfb chromium)
 demo_packages=(python3 python3-serial python3-matplotlib)
 jobs="$(nproc 2>/dev/null || echo 2)"
 

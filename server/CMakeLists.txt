@@ -28,6 +28,10 @@ add_library(hilbench_server OBJECT
   mcu/uart_baud_mismatch.cpp
   mcu/mcu_engine.cpp
   mcu/packet_recorder.cpp
+  trace/vcd_writer.cpp
+  trace/plant_trace.cpp
+  trace/modelled_device_trace.cpp
+  serve/serve_trace.cpp
   device/device_options.cpp
   device/device_spec.cpp
   device/device.cpp

@@ -50,6 +50,8 @@ ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
   if (micros < 0 || micros > 0xFFFFFFFFLL) throw cli::UsageError("hilbench serve: --micros-start: expected 0..4294967295");
   d.micros_start_us = static_cast<std::uint32_t>(micros);
   if (auto v = o.find("record")) s.record = *v;
+  if (auto v = o.find("vcd")) s.vcd = *v;
+  if (auto v = o.find("vcd-signals")) s.vcd_signals = *v;
   // Values the device file owns: set only when given, so that the file's stay in effect otherwise.
   if (o.has("i2c-us")) {
     d.i2c_read_us = o.get_double("i2c-us");
@@ -118,6 +120,8 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"seed", "N", "seed of every random draw (jitter, faults)", "1"},
                 {"micros-start", "US", "micros() at the start of setup() (test the 32-bit wrap)", "0"},
                 {"record", "FILE.csv", "one row per packet sent", ""},
+                {"vcd", "FILE.vcd", "trace the UART lines, the modelled I2C read window and the plant (GTKWave)", ""},
+                {"vcd-signals", "LIST", "groups in --vcd: uart,i2c,plant (default all)", ""},
                 {"i2c-us", "US", "AS5600 read duration (default: the device file's timing.i2c_read_us, 546.3 for the AeroShield)", ""},
                 {"i2c-jitter", "SPEC", "distribution of the I2C read duration (default: fixed)", ""},
                 {"loop-jitter", "SPEC", "delay from a command's last byte to the loop noticing it (default: uniform over the device file's uart.loop_period_us)", ""},

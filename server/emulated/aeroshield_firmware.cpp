@@ -141,6 +141,8 @@ void AeroShieldFirmware::sample(McuPorts& ports, CycleIo& io) {
   if (!faults.active(Fault::sensor_stuck)) stuck_angle_.reset();
   const double i2c_us = std::max(0.0, live_i2c_.get(faults, i2c_duration_).draw_us(ports.rng()));
   io.sensor_instant = io.t + from_us(i2c_us * config_.i2c_sample_fraction);
+  io.i2c_begin = io.t;
+  io.i2c_end = io.t + from_us(i2c_us);
   sample_magnet(ports, io.sensor_instant);
   const PlantSimulator& plant = ports.plant_at(io.sensor_instant);
   const double theta_true = plant.state()[0];

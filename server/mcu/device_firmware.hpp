@@ -49,6 +49,7 @@ struct CycleIo {
   PacketBuffer* telemetry = nullptr;
   std::vector<double> record_values;               // one per record_columns()
   BenchNs sensor_instant = 0;                      // when the sensor sampled the plant (for the record)
+  BenchNs i2c_begin = 0, i2c_end = 0;              // the sensor's I²C read, START to STOP (--vcd); equal: none
 };
 
 struct SetupStep {

@@ -44,6 +44,7 @@ PlantSimulator& McuEngine::plant_at(BenchNs t) {
   } else {
     plant_.advance_to(seconds);
   }
+  if (trace_) trace_->plant_at(t, plant_);
   return plant_;
 }
 
@@ -133,7 +134,7 @@ void McuEngine::run_event(BenchNs at, const Event& event) {
       lockstep_bytes_ = 0;
       lockstep_origin_ = at;
       lockstep_horizon_ = at;
-      BenchNs t = tx_.write(banner_, at, scheduled_);
+      BenchNs t = transmit(banner_, at);
       if (firmware_->sends_boot_packet()) {
         run_cycle(t, true);
       } else {
@@ -163,7 +164,7 @@ const FaultSet& McuEngine::faults() const {
 }
 
 BenchNs McuEngine::serial_write(std::span<const std::uint8_t> bytes, BenchNs t) {
-  const BenchNs returned = tx_.write(bytes, t, scheduled_);
+  const BenchNs returned = transmit(bytes, t);
   mcu_free_at_ = std::max(mcu_free_at_, returned);
   sim_now_ = std::max(sim_now_, returned);
   return returned;
@@ -212,8 +213,9 @@ void McuEngine::run_cycle(BenchNs t_poll, bool boot_packet) {
   io.command = command;
   telemetry_.clear();
   firmware_->cycle(*this, io);
+  if (trace_ && io.i2c_end > io.i2c_begin) trace_->i2c_read(io.i2c_begin, io.i2c_end);
 
-  mcu_free_at_ = tx_.write(telemetry_.bytes(), io.t, scheduled_);
+  mcu_free_at_ = transmit(telemetry_.bytes(), io.t);
   sim_now_ = std::max(sim_now_, mcu_free_at_);
   record->index = packet_index_++;
   record->boot_packet = boot_packet;
@@ -226,8 +228,18 @@ void McuEngine::run_cycle(BenchNs t_poll, bool boot_packet) {
   ++counters_.packets_built;
 }
 
+BenchNs McuEngine::transmit(std::span<const std::uint8_t> bytes, BenchNs t) {
+  const std::size_t before = scheduled_.size();
+  const BenchNs returned = tx_.write(bytes, t, scheduled_);
+  if (trace_) {
+    for (std::size_t i = before; i < scheduled_.size(); ++i) trace_->sent(scheduled_[i].release, scheduled_[i].value, byte_time_);
+  }
+  return returned;
+}
+
 void McuEngine::deliver(const RxByte& byte) {
   ++counters_.rx_bytes;
+  if (trace_) trace_->received(byte.arrival, byte.value, byte_time_);
   // Steps due before this byte lands (a loop iteration that empties the buffer) happen first.
   run_until(byte.arrival);
   if (!serial_open_) {

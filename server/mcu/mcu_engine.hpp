@@ -19,6 +19,7 @@
 
 #include "core/jitter_spec.hpp"
 #include "device_firmware.hpp"
+#include "mcu_trace.hpp"
 #include "faults/fault_set.hpp"
 #include "packet_record.hpp"
 #include "protocol/packet_codec.hpp"
@@ -87,6 +88,8 @@ class McuEngine final : private McuPorts {
 
   void set_baud(long baud);
   void set_faults(const FaultSet* faults) { faults_ = faults; }
+  // --vcd: the engine reports its plant reads, wire bytes and I²C windows (null: none).
+  void set_trace(McuTrace* trace) { trace_ = trace; }
   [[nodiscard]] long baud() const { return baud_; }
   [[nodiscard]] bool lockstep() const { return options_.lockstep_ts_s > 0.0; }
   // Whether a host opening the port resets this MCU: the board resets on DTR (an Uno; a native-USB 32U4
@@ -120,6 +123,7 @@ class McuEngine final : private McuPorts {
   void deliver(const RxByte& byte);
   void maybe_schedule_cycle();
   void run_cycle(BenchNs t_poll, bool boot_packet);
+  BenchNs transmit(std::span<const std::uint8_t> bytes, BenchNs t);  // tx_.write, traced
 
   PacketLayout telemetry_layout_;
   std::size_t command_size_;
@@ -130,6 +134,7 @@ class McuEngine final : private McuPorts {
   RandomSource rng_;
   JitterSpec poll_delay_;
   const FaultSet* faults_ = nullptr;
+  McuTrace* trace_ = nullptr;
   LiveSpec live_poll_delay_{Fault::loop_jitter};
   long baud_;
   BenchNs byte_time_;

@@ -18,6 +18,8 @@ struct ServeOptions {
   ClockMode clock = ClockMode::real;
   double ts_s = 0.02;        // lockstep: the host's sample period
   std::string record;        // packet record file; "" = none
+  std::string vcd;           // --vcd trace file (serve/serve_trace.hpp); "" = none
+  std::string vcd_signals;   // its signal groups; "" = all
   bool realtime = true;      // try SCHED_FIFO + mlockall
   std::string control;       // HOST:PORT of the JSON control channel; "" = off
   std::string control_token;

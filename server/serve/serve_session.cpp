@@ -33,6 +33,7 @@ ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& opti
   device_ = build_device(load_device_spec(options.plant), device_options(options), options.record, clock_->record_timebase());
   line_ = std::make_unique<HostLine>(device_->engine(), options.device.baud_auto);
   wire_ = std::make_unique<WireFaults>(device_->faults(), options.device.seed);
+  trace_ = make_serve_trace(options, *device_);
   if (options_.link.empty()) options_.link = "./" + device_->plant_name() + ".tty";
 
   const long baud = device_->engine().baud();
@@ -129,6 +130,7 @@ nlohmann::json ServeSession::stats_json() {
     j["control_errors"] = dispatcher_.errors();
   }
   if (http_) j["dashboard"] = http_->stats();
+  if (trace_) trace_->add_stats(j);
   clock_->add_stats(j);
   return j;
 }

@@ -21,6 +21,7 @@
 #include "host_line.hpp"
 #include "http/dashboard_server.hpp"
 #include "serve_options.hpp"
+#include "serve_trace.hpp"
 #include "transport/serial_transport.hpp"
 #include "wire_faults.hpp"
 
@@ -81,6 +82,7 @@ class ServeSession final : private ControlTarget {
   std::unique_ptr<SerialTransport> transport_;
   std::unique_ptr<HostLine> line_;
   std::unique_ptr<WireFaults> wire_;
+  std::unique_ptr<ServeTrace> trace_;  // --vcd; after device_, so it detaches before the device goes
   boost::asio::steady_timer event_timer_;
   // Lockstep on a pty: the host's open is handled once it has settled (see on_opened).
   boost::asio::steady_timer open_settle_timer_;

@@ -21,6 +21,10 @@ add_library(hilbench_firmware OBJECT
   uart_bridge.cpp
   inprocess_device.cpp
   uart_frame_timing.cpp
+  gdb_stub.cpp
+  twi_line_trace.cpp
+  pwm_pin_trace.cpp
+  firmware_trace.cpp
   ${HILBENCH_SIMAVR_BOARDS}
   simulation_pacer.cpp
   firmware_runner.cpp

@@ -8,6 +8,7 @@
 
 #include "core/config_error.hpp"
 #include "emulated/aeroshield_firmware.hpp"
+#include "firmware_trace.hpp"
 #include "simavr.hpp"
 
 namespace hilbench {
@@ -71,6 +72,22 @@ void AeroShieldBoard::add_stats(nlohmann::json& j) const {
   j["theta_rad"] = plant_.state()[0];
 }
 
+void AeroShieldBoard::attach_trace(FirmwareTrace& trace) {
+  trace_ = &trace;
+  if (TwiBusObserver* twi = trace.twi()) bus_->set_observer(twi);
+  trace.plant(machine_.now_ns(), plant_);
+}
+
+std::int64_t AeroShieldBoard::pwm_period_ns() const {
+  // Timer0: CS02..0 select the prescaler; fast PWM counts 256 ticks a period, phase-correct 510.
+  static constexpr std::array<std::uint32_t, 8> kPrescale{0, 1, 8, 64, 256, 1024, 0, 0};
+  const std::uint32_t prescale = kPrescale[data_[kTccr0b] & 7u];
+  if (prescale == 0) return 0;  // stopped, or clocked from T0 (not modelled)
+  const std::uint32_t wgm = data_[kTccr0a] & 3u;
+  const std::uint64_t ticks = wgm == 1 ? 510 : 256;
+  return static_cast<std::int64_t>(ticks * prescale * 1'000'000'000ULL / machine_.frequency());
+}
+
 void AeroShieldBoard::d5_changed(const std::uint8_t key[4]) {
   for (int i = 0; i < 4; ++i) last_[i] = key[i];
   constexpr std::uint8_t pin = 1u << 5;   // PD5
@@ -91,11 +108,16 @@ void AeroShieldBoard::d5_changed(const std::uint8_t key[4]) {
   const double u = hardware_.motor_vrms(pwm);
   plant_.advance_to(std::max(plant_.time(), static_cast<double>(machine_.now_ns()) * 1e-9));
   plant_.set_inputs(std::span<const double>(&u, 1));
+  if (trace_) {
+    trace_->pwm(machine_.now_ns(), pwm, pwm_period_ns());
+    trace_->plant(machine_.now_ns(), plant_);
+  }
 }
 
 void AeroShieldBoard::latch_magnet() {
   plant_.advance_to(std::max(plant_.time(), static_cast<double>(machine_.now_ns()) * 1e-9));
   sensor_.set_magnet_angle(hardware_.magnet_angle_rad(plant_.state()[0]));
+  if (trace_) trace_->plant(machine_.now_ns(), plant_);
 }
 
 }  // namespace hilbench

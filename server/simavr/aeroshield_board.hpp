@@ -32,13 +32,15 @@ class AeroShieldBoard final : public SimavrBoard {
   // "pot": the knob, 0..100 %: the wiper voltage on A3.
   bool set_board_input(const std::string& name, double value) override;
   void add_stats(nlohmann::json& stats) const override;
+  void attach_trace(FirmwareTrace& trace) override;
 
   [[nodiscard]] std::uint8_t pwm() const { return pwm_; }
   [[nodiscard]] const As5600& sensor() const { return sensor_; }
 
  private:
   // ATmega328P data-space addresses (the MCUs the constructor accepts share them).
-  static constexpr std::size_t kDdrd = 0x2A, kPortd = 0x2B, kTccr0a = 0x44, kOcr0b = 0x48;
+  static constexpr std::size_t kDdrd = 0x2A, kPortd = 0x2B, kTccr0a = 0x44, kTccr0b = 0x45, kOcr0b = 0x48;
+  [[nodiscard]] std::int64_t pwm_period_ns() const;  // Timer0's PWM period as configured now
   void d5_changed(const std::uint8_t key[4]);
   void latch_magnet();
   void set_potentiometer(double percent);
@@ -53,6 +55,7 @@ class AeroShieldBoard final : public SimavrBoard {
   std::unique_ptr<AvrTwiMaster> bus_;  // the MCU's TWI, timed on the bus, driving twi_
   std::uint8_t pwm_ = 0;
   std::uint64_t pwm_changes_ = 0;
+  FirmwareTrace* trace_ = nullptr;
 };
 
 }  // namespace hilbench

@@ -49,6 +49,10 @@ std::uint64_t AvrTwiMaster::scl_period_cycles() const {
   return 16 + 2 * twbr * (std::uint64_t{1} << (2 * prescale));
 }
 
+std::int64_t AvrTwiMaster::scl_period_ns() const {
+  return static_cast<std::int64_t>(static_cast<double>(scl_period_cycles()) * 1e9 / static_cast<double>(avr_->frequency) + 0.5);
+}
+
 bool AvrTwiMaster::twint() const { return avr_regbit_get(avr_, twi_->twi.raised) != 0; }
 
 void AvrTwiMaster::on_control_write(avr_t*, std::uint16_t, std::uint8_t v, void* self) {
@@ -120,11 +124,13 @@ void AvrTwiMaster::control_written(std::uint8_t v) {
   const bool stop = (v & bit(twi_->twsto)) != 0;
   if (stop) {
     start_after_stop_ = start;
+    if (observer_) observer_->stop(clock_(), scl_period_ns());
     begin(Pending::stop, 1);
     return;
   }
   if (start) {
     start_began_ns_ = clock_();
+    if (observer_) observer_->start(start_began_ns_, scl_period_ns());
     begin(Pending::start, 1);
     return;
   }
@@ -136,15 +142,18 @@ void AvrTwiMaster::control_written(std::uint8_t v) {
       const bool ack = target_.address(twdr, start_began_ns_);
       next_status_ = reading ? (ack ? kSlaRAck : kSlaRNack) : (ack ? kSlaWAck : kSlaWNack);
       phase_ = !ack ? Phase::refused : reading ? Phase::receiving : Phase::transmitting;
+      if (observer_) observer_->byte(clock_(), scl_period_ns(), twdr, ack);
       break;
     }
     case Phase::transmitting:
       next_status_ = target_.write(twdr) ? kDataSentAck : kDataSentNack;
+      if (observer_) observer_->byte(clock_(), scl_period_ns(), twdr, next_status_ == kDataSentAck);
       break;
     case Phase::receiving:
       next_data_ = target_.read();
       next_data_valid_ = true;
       next_status_ = (v & bit(twi_->twea)) != 0 ? kDataReceivedAck : kDataReceivedNack;
+      if (observer_) observer_->byte(clock_(), scl_period_ns(), next_data_, next_status_ == kDataReceivedAck);
       break;
     case Phase::idle:
     case Phase::refused:
@@ -178,6 +187,7 @@ void AvrTwiMaster::step_done() {
       if (start_after_stop_) {
         start_after_stop_ = false;
         start_began_ns_ = clock_();
+        if (observer_) observer_->start(start_began_ns_, scl_period_ns());
         begin(Pending::start, 1);
       }
       return;

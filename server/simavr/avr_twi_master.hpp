@@ -17,6 +17,16 @@ struct avr_twi_t;
 
 namespace hilbench {
 
+// What a logic analyser on SDA/SCL would see, step by step (--vcd): each step begins at t_ns and lasts
+// one SCL period (`period_ns`) for a START or STOP, nine for a byte with its ACK bit.
+class TwiBusObserver {
+ public:
+  virtual ~TwiBusObserver() = default;
+  virtual void start(std::int64_t t_ns, std::int64_t period_ns) = 0;
+  virtual void byte(std::int64_t t_ns, std::int64_t period_ns, std::uint8_t value, bool ack) = 0;
+  virtual void stop(std::int64_t t_ns, std::int64_t period_ns) = 0;
+};
+
 class AvrTwiMaster {
  public:
   // Takes over the registers of the MCU's first TWI; `clock` is simulated time in ns.
@@ -25,6 +35,7 @@ class AvrTwiMaster {
   AvrTwiMaster& operator=(const AvrTwiMaster&) = delete;
 
   [[nodiscard]] std::uint64_t scl_period_cycles() const;
+  void set_observer(TwiBusObserver* observer) { observer_ = observer; }
 
  private:
   enum class Phase { idle, started, transmitting, receiving, refused };  // after START: TWDR holds SLA+R/W
@@ -39,12 +50,14 @@ class AvrTwiMaster {
   void begin(Pending step, std::uint64_t periods);
   void step_done();
   void set_status(std::uint8_t code);
+  [[nodiscard]] std::int64_t scl_period_ns() const;
   [[nodiscard]] bool twint() const;
 
   avr_t* avr_;
   avr_twi_t* twi_;
   TwiTarget& target_;
   std::function<std::int64_t()> clock_;
+  TwiBusObserver* observer_ = nullptr;
   Phase phase_ = Phase::idle;
   Pending pending_ = Pending::none;
   bool bus_owned_ = false;        // a START was sent and no STOP since: the next START is a repeated one

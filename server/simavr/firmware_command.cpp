@@ -86,6 +86,15 @@ FirmwareRunOptions parse_firmware_options(const cli::ParsedOptions& o) {
     f.stop_after_s = s;
   }
   f.reset_on_open = !o.has("no-reset-on-open");
+  if (auto v = o.find("gdb")) {
+    if (v->empty()) throw cli::UsageError("hilbench firmware: --gdb: expected PORT or HOST:PORT (0: a free port)");
+    f.gdb = *v;
+  }
+  f.gdb_wait = o.has("gdb-wait");
+  if (f.gdb_wait && f.gdb.empty()) throw cli::UsageError("hilbench firmware: --gdb-wait halts the MCU for a debugger: give --gdb PORT too");
+  if (auto v = o.find("vcd")) f.vcd = *v;
+  if (auto v = o.find("vcd-signals")) f.vcd_signals = *v;
+  if (!f.vcd_signals.empty() && f.vcd.empty()) throw cli::UsageError("hilbench firmware: --vcd-signals chooses what --vcd FILE traces: give --vcd too");
   return f;
 }
 
@@ -106,7 +115,10 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
         "simavr's cycle counter is the clock: paced to the wall (real) or as fast as possible (lockstep:\n"
         "host byte group k starts k*ts after the firmware's first UART byte).\n"
         "Prints 'ready <link> -> <slave> (...)', and 'stopped {json}' at SIGINT/SIGTERM. A firmware that\n"
-        "sends nothing within --uart-timeout simulated seconds of reset is an error (exit 1).",
+        "sends nothing within --uart-timeout simulated seconds of reset is an error (exit 1).\n"
+        "--gdb: avr-gdb's `target remote 127.0.0.1:PORT` (simavr's stub). Halted in lockstep, the plant waits\n"
+        "too; in real clock it moves on, as a rig does around a halted chip (the watchdog does not count it).\n"
+        "--vcd: one VCD of the MCU's UART0, TWI, PWM, ADC and the plant (real variables) on simavr's clock.",
     .options = {{"elf", "FILE", "AVR ELF image (as avr-gcc links it)", ""},
                 {"hex", "FILE", "Intel HEX image (as flashed with avrdude)", ""},
                 {"mcu", "NAME", "simavr MCU name", "atmega328p"},
@@ -127,7 +139,11 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"in-process", "", "role controller: the emulated device in this process, on simavr's clock (no tty)", ""},
                 {"boot-ms", "MS", "the in-process device's boot, as serve --boot-ms", "2000"},
                 {"seed", "N", "the in-process device's random draws, as serve --seed", "1"},
-                {"record", "FILE.csv", "the in-process device's packet record, as serve --record", ""}},
+                {"record", "FILE.csv", "the in-process device's packet record, as serve --record", ""},
+                {"gdb", "PORT", "simavr's GDB stub for avr-gdb on 127.0.0.1:PORT (or HOST:PORT; 0: a free port, named in the ready line)", ""},
+                {"gdb-wait", "", "with --gdb: the MCU starts halted until a debugger attaches and continues", ""},
+                {"vcd", "FILE.vcd", "trace pins, buses and the plant on simulated time (GTKWave; docs/firmware.md)", ""},
+                {"vcd-signals", "LIST", "groups in --vcd: device role uart,twi,pwm,adc,plant; controller uart (+i2c,plant with --in-process)", ""}},
     .run = run_firmware_command,
 });
 

@@ -18,6 +18,8 @@
 
 #include "avr_machine.hpp"
 #include "exchange_timer.hpp"
+#include "firmware_trace.hpp"
+#include "gdb_stub.hpp"
 #include "host_events.hpp"
 #include "simulation_pacer.hpp"
 #include "core/config_error.hpp"
@@ -36,6 +38,7 @@ namespace {
 constexpr std::int64_t kNever = SimulationPacer::kNever;
 constexpr std::int64_t kChunkNs = 1'000'000;  // at most 1 ms simulated between looks at the host
 constexpr std::int64_t kXoffRetryNs = 4'000;   // UART FIFO full: look again after this much simulated time
+constexpr std::uint32_t kHaltedPollUs = 10'000;  // halted by the debugger: look at the host this often
 
 std::int64_t ns(double seconds) { return static_cast<std::int64_t>(seconds * 1e9); }
 
@@ -55,7 +58,6 @@ class Simulation {
     if (options.in_process) {
       device_ = std::make_unique<InProcessDevice>(
           InProcessDeviceOptions{options.plant, options.seed, options.device_boot_ms, options.record});
-      device_->power_on(machine_.now_ns());
     }
     if (options.role == FirmwareRole::device) {
       // The board the device's firmware runs on, wired to the plant: --plant decides both.
@@ -73,8 +75,13 @@ class Simulation {
         throw ConfigError("--pot: the " + spec.device + " board has no potentiometer");
       }
     }
+    if (!options.vcd.empty()) attach_trace();
+    if (device_) device_->power_on(machine_.now_ns());
+    if (!options.gdb.empty()) gdb_ = std::make_unique<GdbStub>(machine_.avr(), options.gdb, options.gdb_wait);
     power_on();
   }
+
+  [[nodiscard]] std::string gdb_address() const { return gdb_ ? gdb_->address() : std::string(); }
 
   HostEvents& events() { return events_; }
 
@@ -85,6 +92,10 @@ class Simulation {
     while (!stop.load()) {
       std::int64_t now = machine_.now_ns();
       if (now >= stop_at) break;
+      if (gdb_ && gdb_->halted()) {
+        while_halted(stop);
+        continue;
+      }
       // Lockstep with the device in process: both boards run on simavr's clock, freely.
       std::int64_t horizon = pacer_.horizon(now, device_ != nullptr);
       if (awaiting_host_) horizon = now;
@@ -97,6 +108,7 @@ class Simulation {
 
       if (horizon > now) {
         run_to(horizon);
+        if (trace_) trace_->extend(machine_.now_ns());
         flush_tx();
         pump_device();
         handle(events_.take(0, stop));
@@ -108,6 +120,7 @@ class Simulation {
     }
     flush_tx();
     if (exchanges_) exchanges_->finish(uart_.frame_ns());
+    if (trace_) trace_->close(machine_.now_ns());
     wall_end_ = monotonic_ns();
   }
 
@@ -125,6 +138,11 @@ class Simulation {
     pacer_.add_stats(j);
     if (exchanges_) exchanges_->add_stats(j);
     if (device_) j["device"] = device_->stats();
+    if (trace_) trace_->add_stats(j);
+    if (gdb_) {
+      j["gdb_halts"] = halts_;
+      j["gdb_halted_wall_s"] = static_cast<double>(halted_wall_ns_) * 1e-9;
+    }
     if (board_) {
       j["uart_baud"] = uart_.baud();
       board_->add_stats(j);
@@ -144,7 +162,40 @@ class Simulation {
     awaiting_host_ = options_.clock == ClockMode::lockstep && resets_on_open();
   }
 
+  // --vcd: the trace sees the UART from here, the board its pins and plant, the device its engine.
+  void attach_trace() {
+    const PlantSimulator* plant = plant_ ? plant_.get() : device_ ? &device_->plant() : nullptr;
+    trace_ = std::make_unique<FirmwareTrace>(
+        FirmwareTraceSetup{options_.vcd, options_.vcd_signals, options_.role == FirmwareRole::device, options_.in_process}, machine_.avr(),
+        [this] { return machine_.now_ns(); }, plant);
+    if (board_) board_->attach_trace(*trace_);
+    if (device_) device_->engine().set_trace(trace_->device());
+    uart_.set_rx_observer([this](std::uint8_t value, std::int64_t t) { trace_->uart_rx(t, value, uart_.baud()); });
+  }
+
+  // The debugger has the MCU halted: simavr executes nothing, so simulated time stands still. Lockstep:
+  // the plant and the in-process device are on that clock and wait too. Real clock: the world does not
+  // wait for a halted chip; the halted wall time is added to the simulated clock as time the CPU was
+  // held (as in reset), so the plant and the in-process device move on and host bytes queue up, as on a
+  // rig. The UART watchdog counts only time the CPU ran.
+  void while_halted(const std::atomic<bool>& stop) {
+    if (!in_halt_) ++halts_;
+    in_halt_ = true;
+    const std::int64_t before = monotonic_ns();
+    gdb_->serve(kHaltedPollUs);
+    const std::int64_t waited = monotonic_ns() - before;
+    halted_wall_ns_ += waited;
+    if (options_.clock == ClockMode::real) {
+      machine_.hold(waited);
+      halted_since_reset_ns_ += waited;
+      pump_device();
+    }
+    handle(events_.take(0, stop));
+    if (!gdb_->halted()) in_halt_ = false;
+  }
+
   void reset_line() {
+    halted_since_reset_ns_ = 0;
     if (resets_ > 0) machine_.reset();
     ++resets_;
     uart_.clear_rx();
@@ -157,7 +208,7 @@ class Simulation {
 
   void check_watchdog(std::int64_t now) {
     if (uart_.transmitted_since_reset()) return;
-    const std::int64_t limit = reset_at_ + ns(options_.uart_timeout_s) + ns(options_.bootloader_ms * 1e-3);
+    const std::int64_t limit = reset_at_ + ns(options_.uart_timeout_s) + ns(options_.bootloader_ms * 1e-3) + halted_since_reset_ns_;
     if (now > limit) {
       throw std::runtime_error("watchdog: the firmware sent nothing on UART0 within " + std::to_string(options_.uart_timeout_s) +
                                " simulated seconds of reset (does it call Serial.begin()? right --mcu/--freq?); see --uart-timeout");
@@ -168,7 +219,13 @@ class Simulation {
     const std::int64_t now = machine_.now_ns();
     const auto cycles = static_cast<std::uint64_t>((static_cast<double>(horizon - now) * 1e-9) * machine_.frequency());
     const std::uint64_t target = machine_.cycles() + std::max<std::uint64_t>(cycles, 1);
-    if (board_) {
+    if (gdb_) {
+      // simavr's stub checks its breakpoints before every instruction; a hit (or a step) halts.
+      while (machine_.cycles() < target && !gdb_->halted()) {
+        machine_.step();
+        if (board_) board_->after_step();
+      }
+    } else if (board_) {
       while (machine_.cycles() < target) {
         machine_.step();
         board_->after_step();
@@ -182,6 +239,9 @@ class Simulation {
     const auto tx = uart_.take_tx();
     if (tx.empty()) return;
     pacer_.firmware_sent(tx.front().t_ns);
+    if (trace_) {
+      for (const TimedByte& b : tx) trace_->uart_tx(b.t_ns, b.value, uart_.baud());
+    }
     if (exchanges_) exchanges_->firmware_sent(tx.back().t_ns);
     if (device_) {
       send_to_device(tx);
@@ -261,6 +321,12 @@ class Simulation {
   HostEvents events_;
   SimulationPacer pacer_;
   std::optional<ExchangeTimer> exchanges_;  // device role
+  std::unique_ptr<FirmwareTrace> trace_;     // --vcd; after board_ and device_, which report to it
+  std::unique_ptr<GdbStub> gdb_;             // --gdb
+  std::uint64_t halts_ = 0;                  // times the debugger halted the MCU
+  bool in_halt_ = false;
+  std::int64_t halted_wall_ns_ = 0;
+  std::int64_t halted_since_reset_ns_ = 0;   // real clock: held time the watchdog does not count
 
   std::int64_t started_ = 0;
   std::int64_t wall_end_ = 0;
@@ -308,7 +374,8 @@ int run_firmware(const FirmwareRunOptions& options) {
   std::cout << "ready " << (transport ? transport->describe() : "in-process " + options.plant + " device") << " (firmware " << options.image.filename().string() << ", " << options.mcu << " "
             << options.frequency_hz / 1e6 << " MHz, role " << (options.role == FirmwareRole::device ? "device" : "controller")
             << (options.role == FirmwareRole::device ? ", plant " + options.plant : std::string()) << ", " << describe_clock(options)
-            << ")" << std::endl;
+            << (options.gdb.empty() ? std::string() : ", gdb " + sim.gdb_address() + (options.gdb_wait ? " halted until a debugger continues" : ""))
+            << (options.vcd.empty() ? std::string() : ", vcd " + options.vcd) << ")" << std::endl;
 
   std::string failure;
   std::thread worker([&] {

@@ -45,6 +45,11 @@ struct FirmwareRunOptions {
   double device_boot_ms = 2000.0;  // its boot, as `serve --boot-ms`
   std::uint64_t seed = 1;          // its random draws, as `serve --seed`
   std::filesystem::path record;    // its packet record, as `serve --record`
+  // Debugging (gdb_stub.hpp, firmware_trace.hpp).
+  std::string gdb;                 // "PORT" or "HOST:PORT" of simavr's GDB stub; "" = none
+  bool gdb_wait = false;           // start halted until a debugger continues
+  std::string vcd;                 // VCD trace file; "" = none
+  std::string vcd_signals;         // its signal groups; "" = all this role has
 };
 
 // Runs until SIGINT/SIGTERM (or stop_after_s): prints the ready line, then the stopped line. Throws

@@ -53,6 +53,9 @@ std::vector<TimedByte> InProcessDevice::advance(std::int64_t t_ns) {
   return out;
 }
 
+McuEngine& InProcessDevice::engine() { return device_->engine(); }
+const PlantSimulator& InProcessDevice::plant() const { return device_->plant(); }
+
 long InProcessDevice::baud() const { return device_->engine().baud(); }
 
 nlohmann::json InProcessDevice::stats() const {

@@ -20,6 +20,8 @@
 namespace hilbench {
 
 class Device;
+class McuEngine;
+class PlantSimulator;
 
 struct InProcessDeviceOptions {
   std::string plant = "aeroshield";
@@ -47,6 +49,9 @@ class InProcessDevice {
   void check_line(double line_baud) const;
 
   [[nodiscard]] long baud() const;
+  // For --vcd: the engine to attach a trace to, and the plant it drives.
+  [[nodiscard]] McuEngine& engine();
+  [[nodiscard]] const PlantSimulator& plant() const;
   [[nodiscard]] nlohmann::json stats() const;
 
  private:

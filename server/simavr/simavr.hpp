@@ -3,6 +3,7 @@
 // and GNU extensions that -Wpedantic rejects), and only the files of server/firmware/ include this.
 #include <sim_avr.h>
 #include <sim_elf.h>
+#include <sim_gdb.h>
 #include <sim_hex.h>
 #include <sim_irq.h>
 #include <sim_io.h>

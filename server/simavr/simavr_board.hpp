@@ -19,6 +19,8 @@
 
 namespace hilbench {
 
+class FirmwareTrace;
+
 class SimavrBoard {
  public:
   virtual ~SimavrBoard() = default;
@@ -28,6 +30,8 @@ class SimavrBoard {
   virtual bool set_board_input(const std::string& name, double value) = 0;
   // Its part of the `stopped` line (bus timing, actuator changes, the plant's angle).
   virtual void add_stats(nlohmann::json& stats) const = 0;
+  // --vcd: the board reports its pins, buses and the plant to the trace from now on.
+  virtual void attach_trace(FirmwareTrace& trace) = 0;
 };
 
 struct SimavrBoardKind {

@@ -51,6 +51,7 @@ std::int64_t UartBridge::feed(std::int64_t now_ns) {
     const std::uint8_t byte = rx_.front().value;
     rx_.pop_front();
     ++rx_total_;
+    if (rx_observer_) rx_observer_(byte, now_ns);
     avr_raise_irq(input_, byte);
   }
   return rx_.empty() ? -1 : rx_.front().t_ns;

@@ -36,6 +36,8 @@ class UartBridge {
   std::vector<TimedByte> take_tx();
   // Where the time stamps of transmitted bytes come from (the runner's simulated clock).
   void set_clock(std::function<std::int64_t()> clock) { clock_ = std::move(clock); }
+  // --vcd: told of each byte as it enters the receiver (its frame starts on the RX pin then).
+  void set_rx_observer(std::function<void(std::uint8_t, std::int64_t)> observer) { rx_observer_ = std::move(observer); }
   // After the reset line: simavr restores the UART's defaults (console echo on, FIFO empty).
   void after_reset();
 
@@ -61,6 +63,7 @@ class UartBridge {
   UartFrameTiming frame_timing_;  // corrects simavr's frame time (no phantom parity bit)
   avr_irq_t* input_ = nullptr;
   std::function<std::int64_t()> clock_;
+  std::function<void(std::uint8_t, std::int64_t)> rx_observer_;
   bool xon_ = true;
   std::deque<TimedByte> rx_;
   std::vector<TimedByte> tx_;
