@@ -35,6 +35,17 @@ foreach(case missing_file empty_file truncated_elf elf_of_another_machine hex_gi
         hex_image_boots_like_the_elf)
   hilbench_firmware_test(BadInput.${case} test_bad_input.py 90 BadInput.test_${case})
 endforeach()
+# Issue 21: avr-gdb against simavr's stub, and the --vcd traces of firmware and serve.
+hilbench_firmware_test(Debugging.GdbBreaksInLoopAndDetaches test_debugging.py 180
+                       Gdb.test_breakpoint_in_loop_reads_known_variables_and_detaches)
+hilbench_firmware_test(Debugging.VcdOfInProcessRunMatchesRecord test_debugging.py 120
+                       Trace.test_two_second_in_process_run_matches_its_record)
+hilbench_firmware_test(Debugging.VcdOfDeviceSketchPinsAndBuses test_debugging.py 120
+                       Trace.test_device_sketch_pins_and_buses_on_one_clock)
+hilbench_firmware_test(Debugging.VcdOfServeMatchesRecord test_debugging.py 120
+                       Trace.test_serve_traces_the_modelled_device_against_its_record)
+hilbench_firmware_test(Debugging.BadOptionsRefused test_debugging.py 90
+                       BadInput.test_bad_debugging_options_are_refused_by_name)
 
 # The Octave client's own test scripts (tests/clients/octave) against the sketch instead of serve.
 find_program(OCTAVE_CLI_FOR_FIRMWARE NAMES octave-cli)

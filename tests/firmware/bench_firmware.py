@@ -65,6 +65,37 @@ def free_run(hilbench, elf, seconds):
         shutil.rmtree(d, ignore_errors=True)
 
 
+def free_run_traced(hilbench, elf, seconds, extra, debugger=False):
+    """The PID controller sketch against the in-process device in lockstep (free-running: both boards on
+    simavr's clock), plain, with --vcd or with --gdb: with `debugger`, an avr-gdb attaches (it releases the --gdb-wait
+    halt with `continue`) and stays attached, idle, until the run ends; the halted wait before it
+    attached is not counted."""
+    d = tempfile.mkdtemp(prefix="hilbench-fw-bench-")
+    try:
+        args = [hilbench, "firmware", "--elf", elf, "--role", "controller", "--in-process", "--clock", "lockstep",
+                "--boot-ms", "200", "--stop-after", str(seconds)] + extra
+        proc = subprocess.Popen(args, cwd=d, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            ready = proc.stdout.readline()
+            gdb = None
+            if debugger:
+                port = ready.split(", gdb 127.0.0.1:")[1].split()[0]
+                gdb = subprocess.Popen(["avr-gdb", "-batch", "-nx", "-ex", f"target remote 127.0.0.1:{port}", "-ex", "continue", elf],
+                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            out, _ = proc.communicate(timeout=600)
+            if gdb:
+                gdb.wait(timeout=60)
+            s = stopped_json(out)
+            s["speed"] = s["simulated_s"] / (s["wall_s"] - s.get("gdb_halted_wall_s", 0.0))
+            return s
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.communicate()
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
 def main():
     hilbench, fw_dir = sys.argv[1], sys.argv[2]
     commands = int(sys.argv[3]) if len(sys.argv) > 3 else 500
@@ -72,6 +103,11 @@ def main():
     s250, wall250 = exchange(hilbench, os.path.join(fw_dir, "aeroshield_mcu.elf"), 250000, commands)
     blink = free_run(hilbench, os.path.join(fw_dir, "blink.elf"), 20)
     booting = free_run(hilbench, os.path.join(fw_dir, "aeroshield_mcu.elf"), 1.5)
+    # Issue 21: the cost of the debugging aids.
+    mcu = os.path.join(fw_dir, "pid_controller.elf")
+    plain = free_run_traced(hilbench, mcu, 5, [])
+    traced = free_run_traced(hilbench, mcu, 5, ["--vcd", "trace.vcd"])
+    debugged = free_run_traced(hilbench, mcu, 5, ["--gdb", "0", "--gdb-wait"], debugger=shutil.which("avr-gdb") is not None)
 
     print(f"AeroShield sketch in simavr, {commands} commands per run, lockstep ts 20 ms")
     print(f"{'quantity':52s} {'simavr':>12s} {'seed / serve':>14s}")
@@ -85,6 +121,9 @@ def main():
     print(f"{'speed, sketch booting: I2C, PWM, plant (sim s / wall s)':52s} {booting['speed']:12.2f}")
     print(f"{'speed, lockstep with a pyserial host (sim s / wall s)':52s} {commands * 0.02 / wall250:12.2f}")
     print(f"{'simulated MHz, free-running Blink':52s} {blink['cycles'] / blink['wall_s'] / 1e6:12.1f}")
+    print(f"{'speed, PID sketch + in-process device 5 s, plain':52s} {plain['speed']:12.2f}")
+    print(f"{'  the same with --vcd (all groups)':52s} {traced['speed']:12.2f} {traced['speed'] / plain['speed']:13.2f}x")
+    print(f"{'  the same with --gdb, avr-gdb attached idle':52s} {debugged['speed']:12.2f} {debugged['speed'] / plain['speed']:13.2f}x")
 
 
 if __name__ == "__main__":
