@@ -213,7 +213,10 @@ class Trace(unittest.TestCase):
         self.assertEqual({v for t, v in vcd.signal("mcu.adc.channel") if t > 0}, {3})
         theta = [v for t, v in vcd.signal("plant.theta_rad")]
         self.assertGreater(max(theta), 0.3, "40 % thrust for a second lifts the pendulum")
-        self.assertEqual(len([v for t, v in vcd.signal("mcu.twi.as5600.value") if t > 0]) >= len(commands), True)
+        # The AS5600 reads decoded from the bus: 12-bit angles (the writer keeps only changes of value).
+        angles = [v for t, v in vcd.signal("mcu.twi.as5600.value") if t > 0]
+        self.assertGreater(len(angles), 10, "the angle read changes as the pendulum rises")
+        self.assertTrue(all(v <= 0x0FFF for v in angles), angles[:10])
 
     def test_serve_traces_the_modelled_device_against_its_record(self):
         with serve("--clock", "lockstep", "--ts", "0.02", "--record", "serve.csv", "--vcd", "serve.vcd") as p:
