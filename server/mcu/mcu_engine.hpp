@@ -20,6 +20,7 @@
 #include "core/jitter_spec.hpp"
 #include "device_firmware.hpp"
 #include "engine_input.hpp"
+#include "mcu_trace.hpp"
 #include "faults/fault_set.hpp"
 #include "packet_record.hpp"
 #include "protocol/packet_codec.hpp"
@@ -94,6 +95,8 @@ class McuEngine final : private McuPorts {
   void journal_edit(nlohmann::json edit, BenchNs t);
   // The largest time run_until has been asked to reach (see engine_input.hpp).
   [[nodiscard]] BenchNs horizon() const { return horizon_; }
+  // --vcd: the engine reports its plant reads, wire bytes and I²C windows (null: none).
+  void set_trace(McuTrace* trace) { trace_ = trace; }
   [[nodiscard]] long baud() const { return baud_; }
   [[nodiscard]] bool lockstep() const { return options_.lockstep_ts_s > 0.0; }
   // Whether a host opening the port resets this MCU: the board resets on DTR (an Uno; a native-USB 32U4
@@ -131,6 +134,7 @@ class McuEngine final : private McuPorts {
   void deliver(const RxByte& byte);
   void maybe_schedule_cycle();
   void run_cycle(BenchNs t_poll, bool boot_packet);
+  BenchNs transmit(std::span<const std::uint8_t> bytes, BenchNs t);  // tx_.write, traced
 
   PacketLayout telemetry_layout_;
   std::size_t command_size_;
@@ -143,6 +147,7 @@ class McuEngine final : private McuPorts {
   const FaultSet* faults_ = nullptr;
   EngineInputSink* input_sink_ = nullptr;
   BenchNs horizon_ = 0;
+  McuTrace* trace_ = nullptr;
   LiveSpec live_poll_delay_{Fault::loop_jitter};
   long baud_;
   BenchNs byte_time_;
