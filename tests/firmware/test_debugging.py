@@ -4,7 +4,6 @@ GDB stub (`hilbench firmware --gdb 0 --gdb-wait`), and the --vcd trace of `hilbe
 `hilbench serve` read back with a strict VCD reader (vcd_reader.py) and checked against the packet
 record, the host's own bytes and the bench's timing. Simulated time only (lockstep), so nothing depends
 on the machine's speed. argv: HILBENCH FIRMWARE_DIR [unittest selection]."""
-import csv
 import os
 import shutil
 import socket
@@ -18,6 +17,7 @@ import firmware_fixture
 from firmware_fixture import firmware, image, run_hilbench, serve
 from vcd_reader import Vcd, i2c_conditions, uart_bytes, value_at
 
+import hilbench_client
 from hilbench_client.host import AeroShieldHost
 
 AVR_GDB = shutil.which("avr-gdb")
@@ -25,16 +25,12 @@ MODELLED_I2C_US = 542.0  # the AS5600 read on the bus (docs/firmware.md: 542.0 u
 
 
 def read_record(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    return hilbench_client.read_record(path).rows
 
 
 def packet_bytes(row):
-    """A record row's 24-byte telemetry packet, rebuilt from its columns (the control field is the echo
-    of the command's raw bytes, rx_hex; zeros for the boot packet)."""
-    control = bytes.fromhex(row["rx_hex"]) if row["rx_hex"] else bytes(4)
-    return (struct.pack("<I", int(row["time"])) + struct.pack("<f", float(row["output"])) + control +
-            struct.pack("<f", float(row["potentiometer"])) + struct.pack("<II", int(row["control_time"]), int(row["dt"])))
+    """A record row's telemetry packet as it was sent (its tx_hex column)."""
+    return bytes.fromhex(row["tx_hex"])
 
 
 class Started:
