@@ -38,9 +38,12 @@ add_library(hilbench_server OBJECT
   device/record_header.cpp
   rerun/record_file.cpp
   rerun/record_rerun.cpp
+  lab/lab_spec.cpp
+  lab/lab_session.cpp
   ${HILBENCH_EMULATED_SOURCES}
   realtime/realtime_thread.cpp
   realtime/tx_scheduler.cpp
+  realtime/release_service.cpp
   transport/host_port.cpp
   transport/pty_transport.cpp
   transport/tty_transport.cpp
@@ -100,6 +103,7 @@ add_library(hilbench_server OBJECT
   commands/junit_merge_command.cpp
   commands/replay_command.cpp
   commands/rerun_command.cpp
+  commands/lab_command.cpp
 )
 target_include_directories(hilbench_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(hilbench_server PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

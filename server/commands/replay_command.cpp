@@ -27,7 +27,7 @@ int run_replay(const cli::ParsedOptions& options) {
   boost::asio::io_context io;
   // Same envelope (JSON object, token, errors) as a live session's control requests.
   ControlDispatcher dispatcher(token, [&](const nlohmann::json& request) { return replay.control(request); });
-  DashboardServer http(io, DashboardOptions{options.get("http"), token, rate},
+  DashboardServer http(io, DashboardOptions{options.get("http"), token, "", rate},
                        DashboardHooks{[&] { return replay.info(); }, [&] { return replay.sample(); },
                                       [&](nlohmann::json request) { return dispatcher.respond(std::move(request)); }});
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);

@@ -62,6 +62,7 @@ ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
   if (o.has("pwm")) d.pwm = o.get("pwm");
   if (auto v = o.find("integrator")) d.integrator = {{"method", *v}};  // validated when the plant loads
   s.realtime = !o.has("no-realtime");
+  s.pacing = parse_pacing(o.get("pacing"), "hilbench serve");
   if (auto v = o.find("control")) s.control = *v;
   if (auto v = o.find("control-token")) s.control_token = *v;
   if (auto v = o.find("http")) s.http = *v;
@@ -117,6 +118,7 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"no-reset-on-open", "", "boot once at start instead of at every host open", ""},
                 {"clock", "MODE", "real or lockstep", "real"},
                 {"ts", "S", "host sample period in lockstep", "0.02"},
+                {"pacing", "MODE", "real clock: precise (a release thread spinning before each byte) or batched (one shared thread, no spin, wake-ups >= 250 us apart)", "precise"},
                 {"seed", "N", "seed of every random draw (jitter, faults)", "1"},
                 {"micros-start", "US", "micros() at the start of setup() (test the 32-bit wrap)", "0"},
                 {"record", "FILE.csv", "one row per packet sent", ""},

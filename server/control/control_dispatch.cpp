@@ -4,7 +4,17 @@
 
 namespace hilbench {
 
-ControlDispatcher::ControlDispatcher(std::string token, Handler handler) : token_(std::move(token)), handler_(std::move(handler)) {}
+ControlDispatcher::ControlDispatcher(std::string token, Handler handler)
+    : authorize_([token](const nlohmann::json&, const std::string* given) -> std::string {
+        if (token.empty()) return "";
+        if (given == nullptr) return "refused: missing token";
+        return *given == token ? "" : "refused: wrong token";
+      }),
+      requires_token_(!token.empty()),
+      handler_(std::move(handler)) {}
+
+ControlDispatcher::ControlDispatcher(Authorizer authorize, bool requires_token, Handler handler)
+    : authorize_(std::move(authorize)), requires_token_(requires_token), handler_(std::move(handler)) {}
 
 nlohmann::json ControlDispatcher::respond(const std::string& line) {
   ++requests_;
@@ -28,11 +38,14 @@ nlohmann::json ControlDispatcher::dispatch(nlohmann::json request) {
     ++errors_;
     return {{"ok", false}, {"error", "expected a JSON object per line, got " + request.dump()}};
   }
-  if (!token_.empty()) {
+  {
     const auto it = request.find("token");
-    if (it == request.end() || !it->is_string() || it->get<std::string>() != token_) {
+    // A token that is not a string can match none (its JSON text is compared).
+    const std::string given = it == request.end() ? std::string() : it->is_string() ? it->get<std::string>() : it->dump();
+    const std::string why = authorize_(request, it != request.end() ? &given : nullptr);
+    if (!why.empty()) {
       ++refused_;
-      return {{"ok", false}, {"error", it == request.end() ? "refused: missing token" : "refused: wrong token"}};
+      return {{"ok", false}, {"error", why}};
     }
   }
   request.erase("token");  // harmless when no token is configured

@@ -25,7 +25,10 @@ struct DashboardServer::Core : std::enable_shared_from_this<DashboardServer::Cor
   void forget(const WebSocketSession* page);
   void tick();
   [[nodiscard]] nlohmann::json info();
-  [[nodiscard]] bool token_required() const { return !options.token.empty(); }
+  [[nodiscard]] bool token_required() const { return !options.token.empty() || !options.teacher_token.empty(); }
+  [[nodiscard]] bool token_opens(const std::string& t) const {
+    return (!options.token.empty() && t == options.token) || (!options.teacher_token.empty() && t == options.teacher_token);
+  }
 
   boost::asio::io_context& io;
   boost::asio::ip::tcp::acceptor acceptor;

@@ -15,7 +15,7 @@ DashboardServer::DashboardServer(boost::asio::io_context& io, DashboardOptions o
     throw ConfigError("--http-rate: expected 1..1000 frames per second, got " + std::to_string(options.rate_hz));
   }
   const HostPort where = parse_host_port(options.host_port, "--http");
-  if (!is_loopback(where.host) && options.token.empty()) {
+  if (!is_loopback(where.host) && options.token.empty() && options.teacher_token.empty()) {
     throw ConfigError("--http " + options.host_port +
                       ": binding to a non-loopback address needs --control-token TOKEN (the page then asks for it)");
   }

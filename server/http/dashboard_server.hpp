@@ -25,7 +25,9 @@ struct DashboardHooks {
 struct DashboardOptions {
   std::string host_port;  // as given to --http
   std::string token;      // required for a non-loopback address; the page then asks for it
+  std::string teacher_token;  // a lab's: opens every seat's page as well (either token will do)
   double rate_hz = 60.0;  // state frames per second while a page is connected
+  std::string home = "/";  // the page served at "/": the device's ("/", index.html) or a lab's grid ("/lab.html")
 };
 
 class DashboardServer {

@@ -84,7 +84,8 @@ HttpSession::Response HttpSession::route(const Request& request) {
     // What the page needs before it connects (whether to ask for a token); nothing of the live state.
     nlohmann::json info = core_->info();
     r = text_response(http::status::ok, version, info.dump() + "\n", "application/json");
-  } else if (const WebAsset* asset = find_web_asset(path == "/index.html" ? "/" : std::string_view(path))) {
+  } else if (const WebAsset* asset = find_web_asset(path == "/" ? std::string_view(core_->options.home)
+                                                    : path == "/index.html" ? "/" : std::string_view(path))) {
     r = text_response(http::status::ok, version, std::string(asset->body), asset->content_type);
   } else {
     r = text_response(http::status::not_found, version, "not found: " + path + " (the dashboard is at /)\n");

@@ -93,7 +93,7 @@ void WebSocketSession::on_message(const std::string& text) {
   if (request.value("cmd", "") == "hello") {
     const auto token = request.find("token");
     const bool ok = !core_->token_required() ||
-                    (token != request.end() && token->is_string() && token->get<std::string>() == core_->options.token);
+                    (token != request.end() && token->is_string() && core_->token_opens(token->get<std::string>()));
     reply["ok"] = ok;
     if (!ok) {
       reply["error"] = token == request.end() ? "refused: missing token" : "refused: wrong token";

@@ -8,7 +8,6 @@
 namespace hilbench {
 
 namespace {
-constexpr std::size_t kLatenessWindow = 1 << 17;
 // The final stretch before a deadline is spun, not slept: a clock_nanosleep wake-up in a VM often takes
 // tens of microseconds. The last byte of a packet, whose readable time the host measures, gets a longer
 // spin (it covers the whole byte gap at 115200 baud); the others only need to be no earlier than due.
@@ -17,9 +16,7 @@ constexpr std::int64_t kLastByteSpinNs = 250'000;
 }  // namespace
 
 TxScheduler::TxScheduler(std::int64_t epoch_ns, WriteFn write, CompletedFn completed)
-    : epoch_ns_(epoch_ns), write_(std::move(write)), completed_(std::move(completed)) {
-  lateness_us_.reserve(kLatenessWindow);
-}
+    : epoch_ns_(epoch_ns), write_(std::move(write)), completed_(std::move(completed)) {}
 
 TxScheduler::~TxScheduler() { stop(); }
 
@@ -96,13 +93,7 @@ void TxScheduler::run() {
     }
     lock.lock();
     for (const auto& [record, release] : finished) {
-      const double late = static_cast<double>(written_at - release) * 1e-3;
-      if (lateness_us_.size() < kLatenessWindow) {
-        lateness_us_.push_back(late);
-      } else {
-        lateness_us_[lateness_next_] = late;
-      }
-      lateness_next_ = (lateness_next_ + 1) % kLatenessWindow;
+      lateness_.add(static_cast<double>(written_at - release) * 1e-3);
     }
   }
 }
@@ -113,7 +104,7 @@ Quantiles TxScheduler::lateness_us() const {
   std::vector<double> window;
   {
     std::lock_guard lock(mutex_);
-    window = lateness_us_;
+    window = lateness_.copy();
   }
   return summarize(std::move(window));
 }

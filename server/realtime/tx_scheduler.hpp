@@ -14,33 +14,27 @@
 #include <thread>
 #include <vector>
 
-#include "mcu/uart_lines.hpp"
-#include "util/quantiles.hpp"
+#include "byte_releaser.hpp"
+#include "lateness_window.hpp"
 
 namespace hilbench {
 
-class TxScheduler {
+class TxScheduler final : public ByteReleaser {
  public:
-  // write: hands bytes to the transport now, returns how many it accepted.
-  // completed: a packet's last byte was handed over at `actual_ns` (bench time) — or dropped.
-  using WriteFn = std::function<std::size_t(std::span<const std::uint8_t>)>;
-  using CompletedFn = std::function<void(const std::shared_ptr<PacketRecord>&, std::int64_t actual_ns, bool delivered)>;
-
   TxScheduler(std::int64_t epoch_ns, WriteFn write, CompletedFn completed);
-  ~TxScheduler();
+  ~TxScheduler() override;
   TxScheduler(const TxScheduler&) = delete;
   TxScheduler& operator=(const TxScheduler&) = delete;
 
-  void start(bool realtime_priority);
-  void stop();
-  void push(std::vector<ScheduledByte> bytes);
-  // Drops every byte not released by bench time t (a reset); returns how many.
-  std::size_t drop_after(std::int64_t t_ns);
+  void start(bool realtime_priority) override;
+  void stop() override;
+  void push(std::vector<ScheduledByte> bytes) override;
+  std::size_t drop_after(std::int64_t t_ns) override;
 
   [[nodiscard]] std::uint64_t bytes_written() const { return written_.load(); }
-  [[nodiscard]] std::uint64_t bytes_refused() const { return refused_.load(); }
-  [[nodiscard]] Quantiles lateness_us() const;  // last byte of each packet: written − modelled
-  [[nodiscard]] bool realtime_granted() const { return fifo_.load(); }
+  [[nodiscard]] std::uint64_t bytes_refused() const override { return refused_.load(); }
+  [[nodiscard]] Quantiles lateness_us() const override;
+  [[nodiscard]] bool realtime_granted() const override { return fifo_.load(); }
 
  private:
   void run();
@@ -51,8 +45,7 @@ class TxScheduler {
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<ScheduledByte> queue_;
-  std::vector<double> lateness_us_;  // bounded ring of the most recent packets
-  std::size_t lateness_next_ = 0;
+  LatenessWindow lateness_{1 << 17};
   bool stopping_ = false;
   bool realtime_ = false;
   std::thread thread_;

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "realtime/realtime_thread.hpp"
+#include "realtime/release_service.hpp"
 #include "realtime/tx_scheduler.hpp"
 
 namespace hilbench {
@@ -15,7 +16,8 @@ constexpr std::int64_t kLookaheadNs = 1'000'000;
 
 class RealClock final : public BenchClock {
  public:
-  using BenchClock::BenchClock;
+  RealClock(std::int64_t epoch_mono_ns, Pacing pacing, std::shared_ptr<ReleaseService> shared)
+      : BenchClock(epoch_mono_ns), pacing_(pacing), service_(std::move(shared)) {}
   ~RealClock() override { RealClock::stop(); }
 
   [[nodiscard]] bool lockstep() const override { return false; }
@@ -27,12 +29,18 @@ class RealClock final : public BenchClock {
     // real-time I/O thread (writing record rows, integrating the plant) would delay it (measured: the
     // host saw replies ~70 µs later).
     if (realtime_priority) lock_process_memory();
-    scheduler_ = std::make_unique<TxScheduler>(
-        epoch_ns_, sinks.write, [post = sinks.post, done = sinks.packet_done](const std::shared_ptr<PacketRecord>& r, std::int64_t at, bool delivered) {
-          // The release thread only hands the row over: file I/O there would delay the next byte and keep
-          // the kernel's pty delivery work (queued on this CPU) from running.
-          post([done, r, at, delivered] { done(r, at, delivered); });
-        });
+    ByteReleaser::CompletedFn completed = [post = sinks.post, done = sinks.packet_done](const std::shared_ptr<PacketRecord>& r, std::int64_t at,
+                                                                                       bool delivered) {
+      // The release thread only hands the row over: file I/O there would delay the next byte and keep
+      // the kernel's pty delivery work (queued on this CPU) from running.
+      post([done, r, at, delivered] { done(r, at, delivered); });
+    };
+    if (pacing_ == Pacing::batched) {
+      if (!service_) service_ = std::make_shared<ReleaseService>();  // serve --pacing batched: a service of its own
+      scheduler_ = service_->make_queue(epoch_ns_, sinks.write, std::move(completed));
+    } else {
+      scheduler_ = std::make_unique<TxScheduler>(epoch_ns_, sinks.write, std::move(completed));
+    }
     scheduler_->start(realtime_priority);
   }
   void stop() override {
@@ -66,11 +74,14 @@ class RealClock final : public BenchClock {
     const Quantiles l = scheduler_->lateness_us();
     j["last_byte_lateness_us"] = {{"count", l.count}, {"p50", l.p50}, {"p99", l.p99}, {"p999", l.p999}, {"max", l.max}};
     j["realtime_priority"] = scheduler_->realtime_granted();
+    j["pacing"] = pacing_name(pacing_);
   }
   [[nodiscard]] bool plant_follows_wall() const override { return true; }
 
  private:
-  std::unique_ptr<TxScheduler> scheduler_;
+  Pacing pacing_;
+  std::shared_ptr<ReleaseService> service_;  // batched pacing; outlives scheduler_ (declared first)
+  std::unique_ptr<ByteReleaser> scheduler_;
 };
 
 class LockstepClock final : public BenchClock {
@@ -126,9 +137,10 @@ class LockstepClock final : public BenchClock {
 
 std::int64_t BenchClock::now_ns() const { return monotonic_ns() - epoch_ns_; }
 
-std::unique_ptr<BenchClock> make_bench_clock(ClockMode mode, std::int64_t epoch_mono_ns) {
+std::unique_ptr<BenchClock> make_bench_clock(ClockMode mode, std::int64_t epoch_mono_ns, Pacing pacing,
+                                             std::shared_ptr<ReleaseService> shared_release) {
   if (mode == ClockMode::lockstep) return std::make_unique<LockstepClock>(epoch_mono_ns);
-  return std::make_unique<RealClock>(epoch_mono_ns);
+  return std::make_unique<RealClock>(epoch_mono_ns, pacing, std::move(shared_release));
 }
 
 }  // namespace hilbench

@@ -17,6 +17,7 @@
 #include "core/bench_time.hpp"
 #include "device/device.hpp"
 #include "mcu/mcu_engine.hpp"
+#include "realtime/byte_releaser.hpp"
 
 namespace hilbench {
 
@@ -66,6 +67,10 @@ class BenchClock {
   std::int64_t epoch_ns_;
 };
 
-[[nodiscard]] std::unique_ptr<BenchClock> make_bench_clock(ClockMode mode, std::int64_t epoch_mono_ns);
+class ReleaseService;
+// Real clock: `pacing` picks the byte releaser; batched pacing uses `shared_release` (a lab's one
+// thread for all seats) or, without it, a service of its own.
+[[nodiscard]] std::unique_ptr<BenchClock> make_bench_clock(ClockMode mode, std::int64_t epoch_mono_ns, Pacing pacing = Pacing::precise,
+                                                           std::shared_ptr<ReleaseService> shared_release = nullptr);
 
 }  // namespace hilbench

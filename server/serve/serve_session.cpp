@@ -19,6 +19,17 @@ DeviceOptions device_options(const ServeOptions& o) {
   return d;
 }
 
+// The control requests' envelope: the session's token, and in a lab the teacher's as well.
+ControlDispatcher session_dispatcher(const ServeOptions& o, ControlDispatcher::Handler handler) {
+  if (o.teacher_token.empty()) return ControlDispatcher(o.control_token, std::move(handler));
+  return ControlDispatcher(
+      [own = o.control_token, teacher = o.teacher_token](const nlohmann::json&, const std::string* token) -> std::string {
+        if (token == nullptr) return "refused: missing token";
+        return *token == teacher || (!own.empty() && *token == own) ? "" : "refused: wrong token";
+      },
+      true, std::move(handler));
+}
+
 }  // namespace
 
 ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& options) : ServeSession(io, options, nullptr) {}
@@ -26,10 +37,10 @@ ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& opti
 ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& options, std::unique_ptr<SerialTransport> transport)
     : io_(io),
       options_(options),
-      clock_(make_bench_clock(options.clock, monotonic_ns())),
+      clock_(make_bench_clock(options.clock, monotonic_ns(), options.pacing, options.shared_release)),
       event_timer_(io),
       open_settle_timer_(io),
-      dispatcher_(options.control_token, [this](const nlohmann::json& request) { return control(request); }) {
+      dispatcher_(session_dispatcher(options, [this](const nlohmann::json& request) { return control(request); })) {
   device_ = build_device(load_device_spec(options.plant), device_options(options), options.record, clock_->record_timebase());
   line_ = std::make_unique<HostLine>(device_->engine(), options.device.baud_auto);
   wire_ = std::make_unique<WireFaults>(device_->faults(), options.device.seed);
@@ -52,7 +63,7 @@ ServeSession::ServeSession(boost::asio::io_context& io, const ServeOptions& opti
   if (!options.http.empty()) {
     // The page's actions go through the control channel's dispatcher: one envelope, one handler.
     http_ = std::make_unique<DashboardServer>(
-        io_, DashboardOptions{options.http, options.control_token, options.http_rate_hz},
+        io_, DashboardOptions{options.http, options.control_token, options.teacher_token, options.http_rate_hz},
         DashboardHooks{[this] { return dashboard_info(); }, [this] { return dashboard_frame(); },
                        [this](nlohmann::json request) { return dispatcher_.respond(std::move(request)); }});
   }
@@ -216,6 +227,7 @@ void ServeSession::inject_garbage(std::size_t count) {
 
 void ServeSession::on_opened(std::int64_t mono) {
   std::lock_guard lock(mutex_);
+  host_connected_ = true;
   if (clock_->lockstep() && transport_->open_seen_before_host_is_ready()) {
     // In lockstep the boot takes no wall time, so the banner would be written the instant the open is
     // seen, while pyserial is still inside open() and about to flush its input: the banner would be lost,
@@ -255,6 +267,7 @@ void ServeSession::handle_open(std::int64_t mono) {
 
 void ServeSession::on_closed(std::int64_t mono) {
   std::lock_guard lock(mutex_);
+  host_connected_ = false;
   apply_pending_open();  // an open that closed before it settled still reset the MCU
   McuEngine& engine = device_->engine();
   engine.host_closed(clock_->event_time(engine, mono));

@@ -49,6 +49,10 @@ class ServeSession final : private ControlTarget {
   [[nodiscard]] nlohmann::json dashboard_info();
   [[nodiscard]] nlohmann::json dashboard_frame();
   [[nodiscard]] std::uint64_t packets_sent() const { return packets_sent_.load(); }
+  // The device's own dashboard (--http), as bound; "" without one.
+  [[nodiscard]] std::string http_endpoint() const { return http_ ? http_->endpoint() : ""; }
+  // Whether a host has the port open now (a lab's grid shows it).
+  [[nodiscard]] bool host_connected() const { return host_connected_.load(); }
   // For in-process runners (scenarios) between host commands in lockstep, on the session's own thread:
   // the device (plant: true state, initial-state edits; engine: last command and telemetry bytes).
   [[nodiscard]] Device& device() override { return *device_; }
@@ -96,6 +100,7 @@ class ServeSession final : private ControlTarget {
   std::unique_ptr<DashboardServer> http_;
   std::recursive_mutex mutex_;  // the device; the control channel shares it
   std::atomic<std::uint64_t> packets_sent_{0};
+  std::atomic<bool> host_connected_{false};
   bool stopped_ = false;
 };
 

@@ -43,9 +43,10 @@ const std::map<std::string, std::set<std::string>> kServerAllowed{
     {"http", {"transport", "util"}},             // the dashboard's server
     {"serve", {"control", "device", "faults", "http", "mcu", "realtime", "transport", "util"}},
     {"scenario", {"serve", "device", "faults", "mcu", "transport", "util"}},
-    {"rerun", {"device", "mcu", "serve", "util"}},  // a packet record replayed: the device rebuilt, control requests made again
+    {"rerun", {"device", "mcu", "serve", "util"}},
+    {"lab", {"control", "device", "http", "realtime", "serve", "transport"}},  // many serve sessions, one control channel and grid  // a packet record replayed: the device rebuilt, control requests made again
     {"simavr", {"cli", "device", "emulated", "faults", "mcu", "realtime", "transport", "util"}},
-    {"commands", {"cli", "control", "device", "emulated", "faults", "http", "mcu", "realtime", "rerun", "scenario", "serve", "simavr", "transport", "util"}},
+    {"commands", {"cli", "control", "device", "emulated", "faults", "http", "lab", "mcu", "realtime", "rerun", "scenario", "serve", "simavr", "transport", "util"}},
 };
 
 // The directories an include is looked up in, after the including file's own: the targets' include paths.

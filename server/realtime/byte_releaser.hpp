@@ -1,0 +1,42 @@
+#pragma once
+// Whatever releases one device's reply bytes to its host at their modelled instants, never earlier:
+// a TxScheduler (its own real-time thread, a spin before each deadline: `--pacing precise`, serve's
+// default) or one queue of a ReleaseService (one thread for many devices, timer wake-ups batched, no
+// spin: `--pacing batched`, the lab's default). The real clock of a serve session owns one.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mcu/uart_lines.hpp"
+#include "util/quantiles.hpp"
+
+namespace hilbench {
+
+enum class Pacing { precise, batched };
+[[nodiscard]] const char* pacing_name(Pacing pacing);
+// "precise" | "batched"; ConfigError "WHERE: --pacing: expected precise or batched, got 'x'".
+[[nodiscard]] Pacing parse_pacing(const std::string& text, const std::string& where);
+
+class ByteReleaser {
+ public:
+  // write: hands bytes to the transport now, returns how many it accepted.
+  // completed: a packet's last byte was handed over at `actual_ns` (bench time) — or dropped.
+  using WriteFn = std::function<std::size_t(std::span<const std::uint8_t>)>;
+  using CompletedFn = std::function<void(const std::shared_ptr<PacketRecord>&, std::int64_t actual_ns, bool delivered)>;
+
+  virtual ~ByteReleaser() = default;
+  virtual void start(bool realtime_priority) = 0;
+  virtual void stop() = 0;
+  virtual void push(std::vector<ScheduledByte> bytes) = 0;
+  // Drops every byte not released by bench time t (a reset); returns how many.
+  virtual std::size_t drop_after(std::int64_t t_ns) = 0;
+
+  [[nodiscard]] virtual std::uint64_t bytes_refused() const = 0;
+  [[nodiscard]] virtual Quantiles lateness_us() const = 0;  // last byte of each packet: written − modelled
+  [[nodiscard]] virtual bool realtime_granted() const = 0;
+};
+
+}  // namespace hilbench
