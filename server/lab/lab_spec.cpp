@@ -38,7 +38,9 @@ void apply_seat_keys(const nlohmann::json& j, SeatSpec& seat, const std::string&
   }
   if (j.contains("seed")) {
     const auto& v = j.at("seed");
-    if (!v.is_number_unsigned()) throw ConfigError(key_path(w, "seed") + ": expected an integer >= 0, got " + v.dump());
+    if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<std::int64_t>() < 0)) {
+      throw ConfigError(key_path(w, "seed") + ": expected an integer >= 0, got " + v.dump());
+    }
     d.seed = v.get<std::uint64_t>();
   }
   if (j.contains("baud")) {
@@ -50,6 +52,9 @@ void apply_seat_keys(const nlohmann::json& j, SeatSpec& seat, const std::string&
       d.baud = static_cast<long>(require_number_in(v, 300, 4'000'000, key_path(w, "baud") + " (or \"auto\")"));
       d.baud_auto = false;
     }
+  }
+  if (j.contains("micros_start")) {
+    d.micros_start_us = static_cast<std::uint32_t>(require_number_in(j.at("micros_start"), 0, 4294967295.0, key_path(w, "micros_start")));
   }
   if (j.contains("boot_ms")) d.boot_ms = require_number_in(j.at("boot_ms"), 0, 60'000, key_path(w, "boot_ms"));
   if (j.contains("reset_on_open")) d.reset_on_open = require_boolean(j.at("reset_on_open"), key_path(w, "reset_on_open"));
@@ -72,7 +77,7 @@ void apply_seat_keys(const nlohmann::json& j, SeatSpec& seat, const std::string&
 }  // namespace
 
 const std::vector<std::string>& seat_keys() {
-  static const std::vector<std::string> keys{"name",  "plant",      "link",        "attach", "tcp",   "rfc2217", "seed",   "baud",  "boot_ms",
+  static const std::vector<std::string> keys{"name",  "plant",      "link",        "attach", "tcp",   "rfc2217", "seed",   "baud",  "boot_ms", "micros_start",
                                              "reset_on_open", "faults", "i2c_us", "i2c_jitter", "loop_jitter", "pwm", "clock", "ts", "record",
                                              "token", "http"};
   return keys;

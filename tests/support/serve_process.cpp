@@ -23,6 +23,39 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 ServeProcess::ServeProcess(const std::vector<std::string>& args, double ready_timeout_s) {
+  spawn("serve", args);
+  wait_ready(ready_timeout_s, false);
+}
+
+ServeProcess ServeProcess::lab(const std::vector<std::string>& args, const std::string& seat, double ready_timeout_s) {
+  ServeProcess p;
+  p.seat_ = seat;
+  p.spawn("lab", args);
+  p.wait_ready(ready_timeout_s, true);
+  return p;
+}
+
+ServeProcess::ServeProcess(ServeProcess&& o) noexcept
+    : pid_(o.pid_),
+      out_fd_(o.out_fd_),
+      err_fd_(o.err_fd_),
+      ready_(std::move(o.ready_)),
+      link_(std::move(o.link_)),
+      slave_(std::move(o.slave_)),
+      out_(std::move(o.out_)),
+      err_(std::move(o.err_)),
+      pending_(std::move(o.pending_)),
+      lab_ready_(std::move(o.lab_ready_)),
+      seat_(std::move(o.seat_)),
+      seat_lines_(std::move(o.seat_lines_)),
+      exited_(o.exited_),
+      exit_code_(o.exit_code_) {
+  o.pid_ = -1;
+  o.out_fd_ = o.err_fd_ = -1;
+  o.exited_ = true;
+}
+
+void ServeProcess::spawn(const std::string& subcommand, const std::vector<std::string>& args) {
   int out_pipe[2], err_pipe[2];
   if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
   posix_spawn_file_actions_t actions;
@@ -31,7 +64,7 @@ ServeProcess::ServeProcess(const std::vector<std::string>& args, double ready_ti
   posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
   posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
   for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) posix_spawn_file_actions_addclose(&actions, fd);
-  std::vector<std::string> argv{hilbench_binary(), "serve"};
+  std::vector<std::string> argv{hilbench_binary(), subcommand};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> raw;
   for (auto& a : argv) raw.push_back(a.data());
@@ -42,37 +75,53 @@ ServeProcess::ServeProcess(const std::vector<std::string>& args, double ready_ti
   close(err_pipe[1]);
   out_fd_ = out_pipe[0];
   err_fd_ = err_pipe[0];
-  if (rc != 0) throw std::runtime_error("cannot spawn hilbench serve");
+  if (rc != 0) throw std::runtime_error("cannot spawn hilbench " + subcommand);
   fcntl(out_fd_, F_SETFL, O_NONBLOCK);
   fcntl(err_fd_, F_SETFL, O_NONBLOCK);
+}
+
+void ServeProcess::wait_ready(double ready_timeout_s, bool lab) {
   const auto t0 = std::chrono::steady_clock::now();
+  const auto fail = [&](const std::string& why) {
+    if (!exited_) {  // the destructor does not run for a constructor that throws: reap the child here
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+      exited_ = true;
+    }
+    throw std::runtime_error(why);
+  };
+  std::string where;  // "LINK -> SLAVE (plant, baud)..." of serve's ready line or the lab seat's line
   while (ready_.empty()) {
     drain(0.05, false);
-    if (const auto nl = pending_.find('\n'); nl != std::string::npos) {
-      ready_ = pending_.substr(0, nl);
+    for (auto nl = pending_.find('\n'); nl != std::string::npos; nl = pending_.find('\n')) {
+      const std::string line = pending_.substr(0, nl);
       pending_.erase(0, nl + 1);
-      break;
-    }
-    if (exited_ || seconds_since(t0) > ready_timeout_s) {
-      if (!exited_) {  // the destructor does not run for a constructor that throws: reap the child here
-        kill(pid_, SIGKILL);
-        waitpid(pid_, nullptr, 0);
-        exited_ = true;
+      if (!lab) {
+        ready_ = line;
+        if (line.rfind("ready ", 0) == 0) where = line.substr(6);
+        break;
       }
-      throw std::runtime_error("hilbench serve did not print its ready line; stderr: " + err_ + " stdout: " + pending_);
+      if (line.rfind("seat ", 0) == 0) {
+        seat_lines_.push_back(line);
+        const std::string rest = line.substr(5);
+        if (rest.rfind(seat_ + " ", 0) == 0) where = rest.substr(seat_.size() + 1);
+      } else if (line.rfind("ready lab ", 0) == 0) {
+        lab_ready_ = line;
+        // The seat's own ready line, as serve would have printed it for this device.
+        ready_ = "ready " + (where.empty() ? std::string("?") : where);
+        break;
+      }
+    }
+    if (ready_.empty() && (exited_ || seconds_since(t0) > ready_timeout_s)) {
+      fail("hilbench did not print its ready line; stderr: " + err_ + " stdout: " + pending_);
     }
   }
-  // "ready LINK -> SLAVE (plant, baud)"
-  const auto arrow = ready_.find(" -> ");
-  if (ready_.rfind("ready ", 0) != 0 || arrow == std::string::npos) {
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-    exited_ = true;
-    throw std::runtime_error("bad ready line: " + ready_);
-  }
-  link_ = ready_.substr(6, arrow - 6);
-  const auto paren = ready_.find(" (", arrow);
-  slave_ = ready_.substr(arrow + 4, paren - arrow - 4);
+  // "LINK -> SLAVE (plant, baud)"
+  const auto arrow = where.find(" -> ");
+  if (arrow == std::string::npos) fail("bad ready line: " + ready_ + (lab ? " (no pty seat '" + seat_ + "')" : ""));
+  link_ = where.substr(0, arrow);
+  const auto paren = where.find(" (", arrow);
+  slave_ = where.substr(arrow + 4, paren - arrow - 4);
 }
 
 ServeProcess::~ServeProcess() {
@@ -137,7 +186,10 @@ nlohmann::json ServeProcess::final_stats() const {
   const auto at = out_.rfind("stopped ");
   if (at == std::string::npos) return nullptr;
   const auto end = out_.find('\n', at);
-  return nlohmann::json::parse(out_.substr(at + 8, end == std::string::npos ? std::string::npos : end - at - 8));
+  nlohmann::json j = nlohmann::json::parse(out_.substr(at + 8, end == std::string::npos ? std::string::npos : end - at - 8));
+  // A lab's: the seat's own counters (what serve would have printed for it).
+  if (!seat_.empty() && j.contains("seats") && j.at("seats").contains(seat_)) return j.at("seats").at(seat_);
+  return j;
 }
 
 }  // namespace hilbench::test

@@ -28,3 +28,5 @@ endforeach()
 foreach(case lockstep_pid_record_reruns_and_each_change_is_named real_clock_record_with_control_requests_reruns_identically)
   hilbench_pyclient_test(Rerun.${case} test_rerun.py 120 Rerun.test_${case})
 endforeach()
+# A lab: ten students' PID examples at once, each on its own seat of one `hilbench lab`.
+hilbench_pyclient_test(Lab.TenSeatsTenPidClients test_lab.py 240)
