@@ -1,7 +1,7 @@
 # The server side: command line, subcommands, MCU emulation, transports and the real-time release thread.
 
 # The dashboard's page (http/web/*) is compiled into the binary, so the page always matches the server.
-set(HILBENCH_WEB_FILES index.html app.js style.css)
+set(HILBENCH_WEB_FILES index.html app.js style.css lab.html lab.js)
 set(HILBENCH_WEB_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cpp)
 list(TRANSFORM HILBENCH_WEB_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/http/web/ OUTPUT_VARIABLE HILBENCH_WEB_PATHS)
 add_custom_command(

@@ -6,6 +6,7 @@
 #include "core/config_error.hpp"
 #include "core/text.hpp"
 #include "protocol/packet_codec.hpp"
+#include "transport/host_port.hpp"
 
 namespace hilbench {
 
@@ -15,6 +16,13 @@ void make_parent(const std::string& file) {
   if (file.empty()) return;
   const auto parent = std::filesystem::path(file).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
+}
+
+// "http://HOST:PORT/" for an endpoint "HOST:PORT", an IPv6 host in brackets as URLs need it.
+std::string url_of(const std::string& endpoint) {
+  const auto colon = endpoint.rfind(':');
+  const std::string host = endpoint.substr(0, colon);
+  return "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + endpoint.substr(colon) + "/";
 }
 }  // namespace
 
@@ -29,6 +37,10 @@ LabSession::LabSession(boost::asio::io_context& io, LabSpec spec)
   for (const SeatSpec& s : spec_.seats) {
     ServeOptions o = s.serve;
     o.shared_release = release_;
+    // The grid links each seat to its own device page, so with a lab --http every seat gets a dashboard
+    // of its own on the lab's host (a free port each) unless its file placed it; it streams (and costs)
+    // only while someone has that page open.
+    if (!spec_.http.empty() && o.http.empty()) o.http = parse_host_port(spec_.http, "http").host + ":0";
     make_parent(o.link);
     make_parent(o.record);
     try {
@@ -154,7 +166,7 @@ nlohmann::json LabSession::dashboard_info() {
     const nlohmann::json device = s.session->device().describe();
     nlohmann::json entry = {{"seat", s.spec.name}, {"plant", s.session->device().plant_name()}, {"where", s.where}, {"drawing", device.at("drawing")}};
     const std::string endpoint = s.session->http_endpoint();
-    if (!endpoint.empty()) entry["dashboard"] = "http://" + endpoint + "/";
+    if (!endpoint.empty()) entry["dashboard"] = url_of(endpoint);
     seats.push_back(std::move(entry));
   }
   return {{"lab", true}, {"seats", seats}};
