@@ -66,12 +66,12 @@ set_tests_properties(PyserialHost.ExchangesPacketsOverPtyAndTcp PROPERTIES TIMEO
 
 # The web dashboard: its HTTP/WebSocket server (GoogleTest) and the page in a real headless browser
 # (Debian chromium driven by playwright-core, installed from npm into the build tree by the test).
-hilbench_test(test_http http/dashboard_http_test.cpp http/replay_test.cpp http/web_client.cpp http/replay_process.cpp)
+hilbench_test(test_http http/dashboard_http_test.cpp http/replay_test.cpp http/lab_dashboard_test.cpp http/web_client.cpp http/replay_process.cpp)
 find_program(NODE_EXECUTABLE NAMES node nodejs)
 if(NOT NODE_EXECUTABLE)
   set(NODE_EXECUTABLE node)  # the test then fails to start, saying so, rather than vanishing
 endif()
-foreach(web_test dashboard replay)
+foreach(web_test dashboard replay lab)
   add_test(NAME Web.${web_test}
            COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/${web_test}_test.mjs
                    --hilbench $<TARGET_FILE:hilbench> --work ${CMAKE_CURRENT_BINARY_DIR}/web --python ${SYSTEM_PYTHON3}

@@ -16,7 +16,8 @@ extern char** environ;
 
 namespace hilbench::test {
 
-ReplayProcess::ReplayProcess(const std::vector<std::string>& args, double ready_timeout_s) {
+ReplayProcess::ReplayProcess(const std::vector<std::string>& args, double ready_timeout_s, std::string subcommand,
+                             std::string ready_prefix) {
   int out_pipe[2];
   if (pipe(out_pipe) != 0) throw std::runtime_error("pipe failed");
   posix_spawn_file_actions_t actions;
@@ -25,7 +26,7 @@ ReplayProcess::ReplayProcess(const std::vector<std::string>& args, double ready_
   posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
   posix_spawn_file_actions_addclose(&actions, out_pipe[0]);
   posix_spawn_file_actions_addclose(&actions, out_pipe[1]);
-  std::vector<std::string> argv{hilbench_binary(), "replay"};
+  std::vector<std::string> argv{hilbench_binary(), subcommand};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> raw;
   for (auto& a : argv) raw.push_back(a.data());
@@ -43,11 +44,19 @@ ReplayProcess::ReplayProcess(const std::vector<std::string>& args, double ready_
     char chunk[4096];
     const ssize_t n = read(out_fd_, chunk, sizeof chunk);
     if (n > 0) buffer.append(chunk, static_cast<std::size_t>(n));
-    if (const auto nl = buffer.find('\n'); nl != std::string::npos) {
-      ready_ = buffer.substr(0, nl);
-      rest_ = buffer.substr(nl + 1);
-      break;
+    bool ready = false;
+    for (auto nl = buffer.find('\n'); nl != std::string::npos && !ready; nl = buffer.find('\n')) {
+      std::string line = buffer.substr(0, nl);
+      buffer.erase(0, nl + 1);
+      if (line.rfind(ready_prefix, 0) == 0) {
+        ready_ = std::move(line);
+        rest_ = buffer;
+        ready = true;
+      } else {
+        before_.push_back(std::move(line));
+      }
     }
+    if (ready) break;
     int status = 0;
     if (n == 0 || waitpid(pid_, &status, WNOHANG) == pid_ ||
         std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(ready_timeout_s)) {
@@ -55,7 +64,7 @@ ReplayProcess::ReplayProcess(const std::vector<std::string>& args, double ready_
       waitpid(pid_, nullptr, 0);
       exited_ = true;
       close(out_fd_);
-      throw std::runtime_error("hilbench replay did not print its ready line: " + buffer);
+      throw std::runtime_error("hilbench " + subcommand + " did not print its ready line: " + buffer);
     }
   }
 }
