@@ -45,6 +45,7 @@ add_library(hilbench_server OBJECT
   realtime/tx_scheduler.cpp
   realtime/release_service.cpp
   transport/host_port.cpp
+  transport/pty_open_watcher.cpp
   transport/pty_transport.cpp
   transport/tty_transport.cpp
   transport/tcp_transport.cpp

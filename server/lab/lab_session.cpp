@@ -145,8 +145,13 @@ nlohmann::json LabSession::control(nlohmann::json request) {
       return {{"seats", list}};
     }
     if (cmd == "stats") return stats_json();
+    if (cmd == "reset_timing") {
+      // Timing measured from now on (e.g. once a class has booted and settled).
+      for (Seat& s : seats_) (void)s.session->control({{"cmd", "reset_timing"}});
+      return {{"seats", seats_.size()}};
+    }
     throw ConfigError("seat: missing key: a lab's requests name their seat ({\"seat\": \"" + (seats_.empty() ? "s01" : seats_.front().spec.name) +
-                      "\", \"cmd\": ...}), or are the lab's own: seats, stats");
+                      "\", \"cmd\": ...}), or are the lab's own: seats, stats, reset_timing");
   }
   if (!request.at("seat").is_string()) throw ConfigError("seat: expected a seat's name (a string)");
   const std::string name = request.at("seat").get<std::string>();

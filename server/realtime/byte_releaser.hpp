@@ -37,6 +37,8 @@ class ByteReleaser {
   [[nodiscard]] virtual std::uint64_t bytes_refused() const = 0;
   [[nodiscard]] virtual Quantiles lateness_us() const = 0;  // last byte of each packet: written − modelled
   [[nodiscard]] virtual bool realtime_granted() const = 0;
+  // Forgets the lateness measured so far (a measurement from now on: after a class has booted).
+  virtual void reset_lateness() = 0;
 };
 
 }  // namespace hilbench

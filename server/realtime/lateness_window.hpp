@@ -20,6 +20,10 @@ class LatenessWindow {
     }
     next_ = (next_ + 1) % capacity_;
   }
+  void clear() {
+    samples_.clear();
+    next_ = 0;
+  }
   // A copy to sort outside the owner's lock (sorting a large window under it would stall the releases).
   [[nodiscard]] std::vector<double> copy() const { return samples_; }
 

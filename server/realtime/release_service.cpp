@@ -73,6 +73,10 @@ class ReleaseService::Queue final : public ByteReleaser {
     return summarize(std::move(window));
   }
   [[nodiscard]] bool realtime_granted() const override { return service_.realtime_granted(); }
+  void reset_lateness() override {
+    std::lock_guard lock(service_.mutex_);
+    lateness_.clear();
+  }
 
   // The service's thread, under its lock: the earliest release, absolute (max when empty).
   [[nodiscard]] std::int64_t next_due() const {

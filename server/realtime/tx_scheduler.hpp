@@ -35,6 +35,10 @@ class TxScheduler final : public ByteReleaser {
   [[nodiscard]] std::uint64_t bytes_refused() const override { return refused_.load(); }
   [[nodiscard]] Quantiles lateness_us() const override;
   [[nodiscard]] bool realtime_granted() const override { return fifo_.load(); }
+  void reset_lateness() override {
+    std::lock_guard lock(mutex_);
+    lateness_.clear();
+  }
 
  private:
   void run();

@@ -77,6 +77,9 @@ class RealClock final : public BenchClock {
     j["pacing"] = pacing_name(pacing_);
   }
   [[nodiscard]] bool plant_follows_wall() const override { return true; }
+  void reset_timing() override {
+    if (scheduler_) scheduler_->reset_lateness();
+  }
 
  private:
   Pacing pacing_;

@@ -60,6 +60,8 @@ class BenchClock {
   virtual void drop_after(BenchNs t) = 0;
   [[nodiscard]] virtual std::uint64_t bytes_refused() const = 0;
   virtual void add_stats(nlohmann::json& stats) const = 0;
+  // The timing statistics start again from now (real clock; nothing in lockstep).
+  virtual void reset_timing() {}
   // Whether the plant may be advanced to the wall for a look (the dashboard) between host events.
   [[nodiscard]] virtual bool plant_follows_wall() const = 0;
 

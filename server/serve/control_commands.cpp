@@ -158,6 +158,11 @@ const std::vector<ControlCommand>& control_commands() {
        [](const nlohmann::json&, ControlTarget& t) -> nlohmann::json { return {{"reset_at_s", to_seconds(t.reset_mcu())}}; }},
       {"fault", std::nullopt, "a fault by name with its parameters (garbage: a one-time burst)", fault},
       {"clear", std::vector<std::string>{"name"}, "an active fault ends", clear},
+      {"reset_timing", std::vector<std::string>{}, "the timing statistics (last-byte lateness) start again from now",
+       [](const nlohmann::json&, ControlTarget& t) -> nlohmann::json {
+         t.reset_timing();
+         return nlohmann::json::object();
+       }},
   };
   return table;
 }

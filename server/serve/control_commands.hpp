@@ -26,6 +26,8 @@ class ControlTarget {
   virtual BenchNs reset_mcu() = 0;
   // A one-time burst of random bytes into the MCU's receiver.
   virtual void inject_garbage(std::size_t count) = 0;
+  // The timing statistics start again from now (not an input of the device: never journaled).
+  virtual void reset_timing() {}
 };
 
 struct ControlCommand {

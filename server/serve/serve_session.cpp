@@ -201,7 +201,7 @@ nlohmann::json ServeSession::control(const nlohmann::json& request) {
   nlohmann::json reply = run_control_command(request, *this);
   // A look changes nothing; every other accepted request is an input of the device. (A reset and a
   // garbage burst also reach the engine as its own inputs; a rerun does not repeat those.)
-  if (request.at("cmd") != "state") engine.journal_edit({{"control", request}}, present);
+  if (request.at("cmd") != "state" && request.at("cmd") != "reset_timing") engine.journal_edit({{"control", request}}, present);
   return reply;
 }
 

@@ -71,6 +71,7 @@ class ServeSession final : private ControlTarget {
   [[nodiscard]] nlohmann::json state() override;
   BenchNs reset_mcu() override;
   void inject_garbage(std::size_t count) override;
+  void reset_timing() override { clock_->reset_timing(); }
 
   void on_opened(std::int64_t mono);
   void on_closed(std::int64_t mono);

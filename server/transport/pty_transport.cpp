@@ -27,6 +27,7 @@
 #include "core/termios_speed.hpp"
 #include "realtime/realtime_thread.hpp"
 #include "serial_transport.hpp"
+#include "pty_open_watcher.hpp"
 #include "stream_read_loop.hpp"
 
 namespace hilbench {
@@ -38,8 +39,7 @@ namespace fs = std::filesystem;
 class PtyTransport final : public SerialTransport {
  public:
   PtyTransport(boost::asio::io_context& io, std::string link, long baud)
-      : link_(std::move(link)), descriptor_(io), watch_(io) {
-    notify_.emplace(io);
+      : link_(std::move(link)), descriptor_(io), watch_(io), watcher_(PtyOpenWatcher::of(io)) {
     const int fd = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
     if (fd < 0 || grantpt(fd) != 0 || unlockpt(fd) != 0) {
       if (fd >= 0) ::close(fd);
@@ -51,12 +51,6 @@ class PtyTransport final : public SerialTransport {
     // sees exactly the bytes sent, with no echo and no CR/LF translation.
     if (!configure_raw(fd, baud)) throw std::system_error(errno, std::generic_category(), "cannot configure " + slave_);
     delivery_latency_ns_ = measure_delivery_latency();
-    const int notify = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
-    if (notify < 0 || inotify_add_watch(notify, slave_.c_str(), IN_OPEN | IN_CLOSE_WRITE | IN_CLOSE_NOWRITE) < 0) {
-      if (notify >= 0) ::close(notify);
-      throw std::system_error(errno, std::generic_category(), "cannot watch " + slave_ + " with inotify");
-    }
-    notify_->assign(notify);
     make_link();
   }
 
@@ -64,7 +58,7 @@ class PtyTransport final : public SerialTransport {
 
   void start(TransportHandlers handlers) override {
     handlers_ = std::move(handlers);
-    watch_opens();
+    watch_id_ = watcher_->add(slave_, [this](std::uint32_t mask, std::int64_t now) { on_event(mask, now); });
   }
 
   std::size_t write(std::span<const std::uint8_t> bytes) override {
@@ -92,8 +86,8 @@ class PtyTransport final : public SerialTransport {
     }
     boost::system::error_code ignored;
     watch_.cancel();
-    notify_->cancel(ignored);
-    notify_->close(ignored);
+    if (watch_id_ >= 0) watcher_->remove(watch_id_);
+    watch_id_ = -1;
     descriptor_.cancel(ignored);
     descriptor_.close(ignored);
     std::error_code ec;
@@ -140,22 +134,13 @@ class PtyTransport final : public SerialTransport {
     if (ec) throw ConfigError("--link " + link_ + ": cannot create symlink: " + ec.message());
   }
 
-  void watch_opens() {
-    notify_->async_read_some(boost::asio::buffer(events_), [this](const boost::system::error_code& ec, std::size_t n) {
-      if (ec || stopped_) return;
-      const std::int64_t now = monotonic_ns();
-      for (std::size_t at = 0; at + sizeof(inotify_event) <= n;) {
-        inotify_event event{};
-        std::memcpy(&event, events_.data() + at, sizeof event);
-        at += sizeof(inotify_event) + event.len;
-        if ((event.mask & IN_OPEN) != 0) {
-          if (opens_++ == 0) host_arrived(now);
-        } else if ((event.mask & (IN_CLOSE_WRITE | IN_CLOSE_NOWRITE)) != 0 && opens_ > 0) {
-          if (--opens_ == 0) host_left(now);
-        }
-      }
-      watch_opens();
-    });
+  void on_event(std::uint32_t mask, std::int64_t now) {
+    if (stopped_) return;
+    if ((mask & IN_OPEN) != 0) {
+      if (opens_++ == 0) host_arrived(now);
+    } else if ((mask & (IN_CLOSE_WRITE | IN_CLOSE_NOWRITE)) != 0 && opens_ > 0) {
+      if (--opens_ == 0) host_left(now);
+    }
   }
 
   void host_arrived(std::int64_t now) {
@@ -197,8 +182,8 @@ class PtyTransport final : public SerialTransport {
   std::string slave_;
   boost::asio::posix::stream_descriptor descriptor_;
   boost::asio::steady_timer watch_;
-  std::optional<boost::asio::posix::stream_descriptor> notify_;
-  std::array<char, 4096> events_{};
+  std::shared_ptr<PtyOpenWatcher> watcher_;  // the io_context's one inotify instance
+  int watch_id_ = -1;
   int opens_ = 0;
   std::int64_t delivery_latency_ns_ = 0;  // open file descriptions of the slave held by other processes
   bool reading_ = false;

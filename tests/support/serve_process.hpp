@@ -27,6 +27,7 @@ class ServeProcess {
   // Sends `signal`, waits for exit; returns the exit code (-1 on a signal death) and keeps the output.
   int stop(int signal = 15, double timeout_s = 20.0);
   [[nodiscard]] const std::string& output() const { return out_; }   // stdout after the ready line
+  [[nodiscard]] pid_t pid() const { return pid_; }
   [[nodiscard]] const std::string& errors() const { return err_; }
   // The JSON of the "stopped {...}" line printed at exit (after stop()).
   [[nodiscard]] nlohmann::json final_stats() const;
