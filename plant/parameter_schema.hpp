@@ -18,6 +18,10 @@ struct ParameterSpec {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   std::string meaning;
+  // Whether `hilbench identify` fits it by default: the parameters a recorded input/output experiment
+  // determines (friction, gains, time constants), not geometry the data cannot separate or constants of
+  // the rig's build (stopper angles, encoder resolution, supply limits).
+  bool identifiable = false;
 };
 
 // Parameter values by index in the schema order (the model reads them by index, fast) and by name.

@@ -20,7 +20,8 @@ PlantDefinition load_plant_file(const fs::path& file, std::string name) {
     throw ConfigError(key_path(where, "protocol") + ": a plant file names its device now: \"device\": NAME (fixtures/devices/NAME.json "
                       "holds the protocol and the firmware settings)");
   }
-  reject_unknown_keys(root, {"model", "description", "device", "params", "integrator"}, where);
+  // "base" and "identified": what `hilbench identify --out` records of a preset's origin (not read here).
+  reject_unknown_keys(root, {"model", "description", "device", "params", "integrator", "base", "identified"}, where);
 
   PlantDefinition def;
   def.name = std::move(name);

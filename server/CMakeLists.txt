@@ -96,6 +96,16 @@ add_library(hilbench_server OBJECT
   commands/junit_merge_command.cpp
   commands/replay_command.cpp
   commands/rerun_command.cpp
+  # A unit's twin: the serial-line tap and identification (listed last so the unity batches above are unchanged).
+  identify/ident_experiment.cpp
+  identify/record_experiment.cpp
+  identify/bounded_parameter.cpp
+  identify/output_error.cpp
+  identify/output_error_fit.cpp
+  commands/identify_command.cpp
+  tap/packet_framer.cpp
+  tap/tap_session.cpp
+  commands/tap_command.cpp
 )
 target_include_directories(hilbench_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(hilbench_server PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -53,6 +53,8 @@ hilbench_test(test_furuta plant/furuta_seed000_test.cpp cli/linearize_lqr_test.c
 hilbench_test(test_furuta_seed001 plant/furuta_seed001_test.cpp)
 hilbench_test(test_furuta_seed004 plant/furuta_seed004_test.cpp)
 hilbench_test(test_rerun rerun/record_rerun_test.cpp)
+hilbench_test(test_tap tap/tap_test.cpp)
+hilbench_test(test_identify identify/identify_test.cpp)
 hilbench_test(test_scenario scenario/scenario_cli_test.cpp scenario/metrics_test.cpp scenario/suite_shards_test.cpp)
 hilbench_test(test_balboa plant/balboa_seed002_test.cpp serve/balboa_text_firmware_test.cpp serve/balboa_serve_test.cpp serve/balboa_rocky_host.cpp)
 hilbench_test(test_balance REAL_TIME serve/pty_balance_test.cpp serve/true_state_monitor.cpp serve/furuta_lqr_host.cpp serve/balboa_rocky_host.cpp)
@@ -63,6 +65,11 @@ find_program(SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME PyserialHost.ExchangesPacketsOverPtyAndTcp
          COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/pyserial_host_test.py $<TARGET_FILE:hilbench>)
 set_tests_properties(PyserialHost.ExchangesPacketsOverPtyAndTcp PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS "script;python")
+
+# A unit's twin end to end: serve (a perturbed "real unit") <- tap <- the Python step-experiment host; identify; serve the twin.
+add_test(NAME Twin.PerturbedUnitIdentifiedThroughTap
+         COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/twin_e2e_test.py $<TARGET_FILE:hilbench>)
+set_tests_properties(Twin.PerturbedUnitIdentifiedThroughTap PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 LABELS "script;python;identify")
 
 # The web dashboard: its HTTP/WebSocket server (GoogleTest) and the page in a real headless browser
 # (Debian chromium driven by playwright-core, installed from npm into the build tree by the test).

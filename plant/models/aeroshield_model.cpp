@@ -34,17 +34,17 @@ const std::array<GuardSpec, AeroShieldModel::guard_count> kGuards{{
 // Defaults of the shipped preset are the identified model of docs/reference/aeroshield-mcu.md section 6; the schema only
 // bounds what is physically meaningful.
 const std::array<ParameterSpec, AeroShieldModel::param_count> kParams{{
-    {"thrust_a", "rad/(s^2 V^2)", 0.0, inf, "thrust acceleration per squared lagged motor voltage"},
-    {"gravity_b", "1/s^2", 0.0, inf, "gravity acceleration coefficient (small-angle w0^2 = b cos e)"},
-    {"gravity_offset_e", "rad", -1.5, 1.5, "offset of the gravity term (sin(θ+e) − sin e)"},
-    {"viscous_c", "1/s", 0.0, inf, "viscous friction (seed eq. 7, per unit inertia)"},
-    {"coulomb_f", "rad/s^2", 0.0, inf, "Coulomb friction level (seed eq. 8, per unit inertia)"},
+    {"thrust_a", "rad/(s^2 V^2)", 0.0, inf, "thrust acceleration per squared lagged motor voltage", true},
+    {"gravity_b", "1/s^2", 0.0, inf, "gravity acceleration coefficient (small-angle w0^2 = b cos e)", true},
+    {"gravity_offset_e", "rad", -1.5, 1.5, "offset of the gravity term (sin(θ+e) − sin e)", true},
+    {"viscous_c", "1/s", 0.0, inf, "viscous friction (seed eq. 7, per unit inertia)", true},
+    {"coulomb_f", "rad/s^2", 0.0, inf, "Coulomb friction level (seed eq. 8, per unit inertia)", true},
     {"coulomb_kc", "s/rad", 0.0, inf, "Coulomb tanh smoothing coefficient k_c"},
     {"sticky_ks", "rad/s^2", 0.0, inf, "Stribeck 'sticky' friction coefficient k_s (seed eq. 12)"},
     {"sticky_breakaway_rad_s", "rad/s", 1e-6, inf, "breakaway speed; Stribeck speed = sqrt(2) times it (eq. 13)"},
     {"air_ka", "1/rad", 0.0, inf, "air drag coefficient k_a (seed eq. 15, per unit inertia)"},
     {"air_kr", "s/rad", 0.0, inf, "air drag tanh smoothing coefficient k_r"},
-    {"motor_tau_s", "s", 1e-5, inf, "motor/propeller time constant τ"},
+    {"motor_tau_s", "s", 1e-5, inf, "motor/propeller time constant τ", true},
     {"u_max_vrms", "V", 0.0, inf, "largest RMS motor voltage (PWM 255)"},
     {"inertia_kg_m2", "kg m^2", 1e-9, inf, "pendulum inertia about the pivot; converts external torques"},
     {"stopper_low_deg", "deg", -180.0, 0.0, "lower physical stopper"},

@@ -98,6 +98,11 @@ RecordFile read_record_file(const std::filesystem::path& file) {
       throw ConfigError(where + ": the " + (is_header ? "header" : "journal line") + " is not JSON: " + e.what());
     }
     if (is_header) {
+      // A tap record saw a real device's wire, not an emulated MCU's inputs: there is nothing to replay.
+      if (j.is_object() && j.value("source", "") == "tap") {
+        throw ConfigError(where + ": a tap record (hilbench tap, from the real device " + j.value("device_tty", std::string("?")) +
+                          "): it has no engine journal, so it cannot be rerun; fit a twin to it with hilbench identify --data " + file.string());
+      }
       r.header = parse_record_header(j, where + ": header");
     } else {
       r.journal.push_back({parse_input(j, where + ": in"), line});

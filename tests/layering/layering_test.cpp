@@ -44,8 +44,10 @@ const std::map<std::string, std::set<std::string>> kServerAllowed{
     {"serve", {"control", "device", "faults", "http", "mcu", "realtime", "transport", "util"}},
     {"scenario", {"serve", "device", "faults", "mcu", "transport", "util"}},
     {"rerun", {"device", "mcu", "serve", "util"}},  // a packet record replayed: the device rebuilt, control requests made again
+    {"identify", {"device", "emulated", "mcu", "util"}},  // output-error fits of recorded experiments
+    {"tap", {"device", "mcu", "realtime", "transport", "util"}},  // a real device's serial line passed through and recorded
     {"simavr", {"cli", "device", "emulated", "faults", "mcu", "realtime", "transport", "util"}},
-    {"commands", {"cli", "control", "device", "emulated", "faults", "http", "mcu", "realtime", "rerun", "scenario", "serve", "simavr", "transport", "util"}},
+    {"commands", {"cli", "control", "device", "emulated", "faults", "http", "identify", "mcu", "realtime", "rerun", "scenario", "serve", "simavr", "tap", "transport", "util"}},
 };
 
 // The directories an include is looked up in, after the including file's own: the targets' include paths.

@@ -22,7 +22,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-ServeProcess::ServeProcess(const std::vector<std::string>& args, double ready_timeout_s) {
+ServeProcess::ServeProcess(const std::vector<std::string>& args, double ready_timeout_s) : ServeProcess("serve", args, ready_timeout_s) {}
+
+ServeProcess::ServeProcess(const std::string& subcommand, const std::vector<std::string>& args, double ready_timeout_s) {
   int out_pipe[2], err_pipe[2];
   if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
   posix_spawn_file_actions_t actions;
@@ -31,7 +33,7 @@ ServeProcess::ServeProcess(const std::vector<std::string>& args, double ready_ti
   posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
   posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
   for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]}) posix_spawn_file_actions_addclose(&actions, fd);
-  std::vector<std::string> argv{hilbench_binary(), "serve"};
+  std::vector<std::string> argv{hilbench_binary(), subcommand};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> raw;
   for (auto& a : argv) raw.push_back(a.data());
@@ -59,7 +61,7 @@ ServeProcess::ServeProcess(const std::vector<std::string>& args, double ready_ti
         waitpid(pid_, nullptr, 0);
         exited_ = true;
       }
-      throw std::runtime_error("hilbench serve did not print its ready line; stderr: " + err_ + " stdout: " + pending_);
+      throw std::runtime_error("hilbench " + subcommand + " did not print its ready line; stderr: " + err_ + " stdout: " + pending_);
     }
   }
   // "ready LINK -> SLAVE (plant, baud)"

@@ -13,6 +13,8 @@ namespace hilbench::test {
 class ServeProcess {
  public:
   explicit ServeProcess(const std::vector<std::string>& args, double ready_timeout_s = 20.0);
+  // Another subcommand that prints the same "ready LINK -> SLAVE (...)" line (`hilbench tap`).
+  ServeProcess(const std::string& subcommand, const std::vector<std::string>& args, double ready_timeout_s = 20.0);
   ~ServeProcess();
   ServeProcess(const ServeProcess&) = delete;
   ServeProcess& operator=(const ServeProcess&) = delete;

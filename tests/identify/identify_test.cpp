@@ -1,0 +1,160 @@
+// hilbench identify: output-error fits, their report and preset, and every kind of bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/random_source.hpp"
+#include "support/run_process.hpp"
+#include "support/temp_dir.hpp"
+
+namespace hilbench::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path write_text(const fs::path& file, const std::string& text) {
+  std::ofstream(file) << text;
+  return file;
+}
+
+// An amplitude-modulated pseudo-random binary input like the shared record's: levels held 0.3..1.5 s.
+std::string aprbs_input(std::size_t rows, std::uint64_t seed) {
+  RandomSource rng(seed);
+  std::string csv = "u_vrms\n";
+  double level = 0.0;
+  for (std::size_t k = 0, hold = 0; k < rows; ++k, --hold) {
+    if (hold == 0) {
+      level = rng.uniform(0.6, 2.6);
+      hold = static_cast<std::size_t>(rng.uniform(30, 150));
+    }
+    csv += std::to_string(level) + "\n";
+  }
+  return csv;
+}
+
+fs::path perturbed_preset(const fs::path& dir, const std::map<std::string, double>& factors) {
+  nlohmann::json preset = nlohmann::json::parse(std::ifstream(fs::path(source_dir()) / "fixtures" / "plants" / "aeroshield.json"));
+  for (const auto& [name, factor] : factors) preset["params"][name] = preset["params"][name].get<double>() * factor;
+  const fs::path file = dir / "unit.json";
+  std::ofstream(file) << preset.dump(2);
+  return file;
+}
+
+nlohmann::json identify(const std::vector<std::string>& args, std::string* err = nullptr) {
+  std::vector<std::string> all{"identify"};
+  all.insert(all.end(), args.begin(), args.end());
+  const ProcessResult r = run_hilbench(all);
+  if (err != nullptr) *err = r.err;
+  if (r.exit_code != 0) return {{"exit_code", r.exit_code}, {"err", r.err}};
+  return nlohmann::json::parse(r.out);
+}
+
+double param(const nlohmann::json& report, const std::string& name, const char* key = "value") {
+  for (const auto& p : report["params"]) {
+    if (p["name"] == name) return p[key].is_null() ? NAN : p[key].get<double>();
+  }
+  return NAN;
+}
+
+TEST(Identify, RecoversAPerturbedUnitFromASimulatedCsvAndWritesAServablePreset) {
+  TempDir dir;
+  const std::map<std::string, double> factors{{"thrust_a", 1.2}, {"gravity_b", 0.85}, {"viscous_c", 1.2}, {"coulomb_f", 0.85}, {"motor_tau_s", 1.2}};
+  const fs::path unit = perturbed_preset(dir.path(), factors);
+  const fs::path input = write_text(dir / "input.csv", aprbs_input(3000, 7));
+  const fs::path run = dir / "run.csv";
+  ASSERT_EQ(run_hilbench({"sim", "--plant", unit.string(), "--input", input.string(), "--dt", "0.01", "--out", run.string()}).exit_code, 0);
+  const fs::path twin = dir / "twin.json";
+  const nlohmann::json report = identify({"--plant", "aeroshield", "--data", run.string(), "--measured", "theta_rad=theta_rad",
+                                          "--validate", run.string() + "@20:", "--out", twin.string()});
+  ASSERT_FALSE(report.contains("exit_code")) << report.dump();
+  const nlohmann::json base = nlohmann::json::parse(std::ifstream(fs::path(source_dir()) / "fixtures" / "plants" / "aeroshield.json"));
+  for (const auto& [name, factor] : factors) {
+    const double truth = base["params"][name].get<double>() * factor;
+    EXPECT_NEAR(param(report, name), truth, 1e-3 * truth) << name;
+    EXPECT_GT(param(report, name, "std_error"), 0.0) << name;
+  }
+  EXPECT_GT(report["fit_percent"].get<double>(), 99.0);
+  EXPECT_GT(report["validation_fit_percent"].get<double>(), 99.0);
+  EXPECT_EQ(report["starts"].size(), 4u);
+  EXPECT_EQ(report["correlation"]["matrix"].size(), report["params"].size());
+  EXPECT_TRUE(report.contains("iterations") && report.contains("wall_s"));
+  // The preset names its base and is taken by the offline tools as any preset.
+  const nlohmann::json preset = nlohmann::json::parse(std::ifstream(twin));
+  EXPECT_EQ(preset["base"], "aeroshield");
+  const ProcessResult fit = run_hilbench({"fit", "--plant", twin.string(), "--record", run.string(), "--measured", "theta_rad", "--min-fit", "99"});
+  EXPECT_EQ(fit.exit_code, 0) << fit.out << fit.err;
+}
+
+// The shipped preset is the output-error optimum of the shared real record: identify started from it
+// (and from three drawn starts) comes back to it, every parameter within a tenth of its standard error.
+TEST(Identify, TheSharedRealRecordReproducesTodaysPresetWithinItsStandardErrors) {
+  const fs::path record = fs::path(source_dir()) / ".." / "shared" / "data" / "aeroshield_ident.csv";
+  if (!fs::exists(record)) GTEST_SKIP() << "no " << record << " beside the repository";
+  const nlohmann::json report = identify({"--plant", "aeroshield", "--data", record.string()});
+  ASSERT_FALSE(report.contains("exit_code")) << report.dump();
+  const nlohmann::json base = nlohmann::json::parse(std::ifstream(fs::path(source_dir()) / "fixtures" / "plants" / "aeroshield.json"));
+  for (const auto& p : report["params"]) {
+    const double preset = base["params"][p["name"].get<std::string>()].get<double>();
+    EXPECT_NEAR(p["value"].get<double>(), preset, 0.1 * p["std_error"].get<double>()) << p["name"];
+  }
+  EXPECT_NEAR(report["fit_percent"].get<double>(), 82.2, 0.1);
+}
+
+TEST(Identify, MissingColumnsAreNamed) {
+  TempDir dir;
+  const fs::path file = write_text(dir / "bad.csv", "time,angle\n0,0\n0.01,0\n");
+  std::string err;
+  const auto r = identify({"--plant", "aeroshield", "--data", file.string()}, &err);
+  EXPECT_EQ(r["exit_code"], 2);
+  EXPECT_NE(err.find("bad.csv: no input column 'u_vrms'"), std::string::npos) << err;
+  const fs::path no_output = write_text(dir / "noout.csv", "u_vrms\n1\n1\n");
+  identify({"--plant", "aeroshield", "--data", no_output.string()}, &err);
+  EXPECT_NE(err.find("noout.csv: no measured column"), std::string::npos) << err;
+}
+
+TEST(Identify, TooShortIsSaid) {
+  TempDir dir;
+  std::string csv = "y_rad,u_vrms\n";
+  for (int i = 0; i < 30; ++i) csv += "0," + std::to_string(1.0 + (i % 7) * 0.2) + "\n";
+  const fs::path file = write_text(dir / "short.csv", csv);
+  std::string err;
+  EXPECT_EQ(identify({"--plant", "aeroshield", "--data", file.string()}, &err)["exit_code"], 2);
+  EXPECT_NE(err.find("short.csv: 30 samples; identify needs at least 60 to fit 6 parameters"), std::string::npos) << err;
+}
+
+TEST(Identify, ConstantInputNamesTheUnidentifiableParameters) {
+  TempDir dir;
+  std::string csv = "y_rad,u_vrms\n";
+  for (int i = 0; i < 500; ++i) csv += "0,0\n";
+  const fs::path file = write_text(dir / "flat.csv", csv);
+  std::string err;
+  EXPECT_EQ(identify({"--plant", "aeroshield", "--data", file.string()}, &err)["exit_code"], 2);
+  EXPECT_NE(err.find("not identifiable from"), std::string::npos) << err;
+  for (const char* name : {"thrust_a", "gravity_b", "viscous_c", "coulomb_f", "motor_tau_s"}) EXPECT_NE(err.find(name), std::string::npos) << name << ": " << err;
+  EXPECT_NE(err.find("the input is constant"), std::string::npos) << err;
+}
+
+TEST(Identify, UnknownParameterIsNamed) {
+  TempDir dir;
+  const fs::path file = write_text(dir / "in.csv", "y_rad,u_vrms\n0,1\n");
+  std::string err;
+  EXPECT_EQ(identify({"--plant", "aeroshield", "--data", file.string(), "--params", "thrust_a,propeller_pitch"}, &err)["exit_code"], 2);
+  EXPECT_NE(err.find("has no parameter 'propeller_pitch'"), std::string::npos) << err;
+}
+
+TEST(Identify, BoundsThatExcludeTheStartAreSaid) {
+  TempDir dir;
+  const fs::path file = write_text(dir / "in.csv", "y_rad,u_vrms\n0,1\n");
+  std::string err;
+  EXPECT_EQ(identify({"--plant", "aeroshield", "--data", file.string(), "--bounds", "thrust_a=30:40"}, &err)["exit_code"], 2);
+  EXPECT_NE(err.find("the bounds of thrust_a [30, 40] exclude its start 23.09"), std::string::npos) << err;
+  identify({"--plant", "aeroshield", "--data", file.string(), "--bounds", "thrust_a=-1:40"}, &err);
+  EXPECT_NE(err.find("within the schema's"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace hilbench::test
