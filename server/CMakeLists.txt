@@ -102,6 +102,8 @@ add_library(hilbench_server OBJECT
   identify/bounded_parameter.cpp
   identify/output_error.cpp
   identify/output_error_fit.cpp
+  identify/fit_plot.cpp
+  util/gnuplot_figure.cpp
   commands/identify_command.cpp
   tap/packet_framer.cpp
   tap/tap_session.cpp

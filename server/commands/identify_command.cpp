@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include "core/json_reader.hpp"
 #include "core/text.hpp"
 #include "device/device_spec.hpp"
+#include "identify/fit_plot.hpp"
 #include "identify/output_error_fit.hpp"
 #include "identify/record_experiment.hpp"
 #include "util/fit_metrics.hpp"
@@ -78,22 +80,27 @@ std::vector<double> window(const std::vector<double>& v, const IdentExperiment& 
   return {v.begin() + static_cast<long>(e.score_begin), v.begin() + static_cast<long>(e.score_end)};
 }
 
-// NRMSE fit of every experiment's channels at `values`, as JSON [{file, samples, fit_percent: {channel: %}}].
-nlohmann::json fits(OutputErrorProblem& problem, const std::vector<double>& values, double& mean_fit) {
-  const auto simulated = problem.simulate(values);
+// NRMSE fit of every experiment's channels at `values`, as JSON [{file, samples, fit_percent: {channel: %}}];
+// the simulated runs are kept in `plotted` for --plot.
+nlohmann::json fits(OutputErrorProblem& problem, const std::vector<double>& values, const std::string& role, double& mean_fit,
+                    std::vector<PlottedExperiment>& plotted) {
+  auto simulated = problem.simulate(values);
   nlohmann::json out = nlohmann::json::array();
   double sum = 0.0;
   int count = 0;
   for (std::size_t e = 0; e < problem.experiments().size(); ++e) {
     const IdentExperiment& x = problem.experiments()[e];
     nlohmann::json per_channel = nlohmann::json::object();
+    std::vector<double> channel_fits;
     for (std::size_t c = 0; c < x.channels.size(); ++c) {
       const double fit = nrmse_fit_percent(window(x.channels[c].values, x), window(simulated[e][c], x));
       per_channel[x.channels[c].column + "=" + x.channels[c].signal] = fit;
+      channel_fits.push_back(fit);
       sum += fit;
       ++count;
     }
     out.push_back({{"file", x.source}, {"kind", x.kind}, {"samples", x.scored()}, {"fit_percent", per_channel}});
+    plotted.push_back({role, &x, std::move(simulated[e]), std::move(channel_fits)});
   }
   mean_fit = count > 0 ? sum / count : NAN;
   return out;
@@ -224,12 +231,14 @@ int run_identify(const cli::ParsedOptions& options) {
   }
   report["correlation"] = {{"params", names}, {"matrix", matrix}};
   double mean_fit = NAN;
-  report["data"] = fits(problem, result.value, mean_fit);
+  std::vector<PlottedExperiment> plotted;
+  report["data"] = fits(problem, result.value, "fit", mean_fit, plotted);
   report["fit_percent"] = number_or_null(mean_fit);
+  std::optional<OutputErrorProblem> validation;  // outlives `plotted`'s pointers into its experiments
   if (!held_out.empty()) {
-    OutputErrorProblem validation(device.plant, held_out, indices);
+    validation.emplace(device.plant, held_out, indices);
     double mean_validation = NAN;
-    report["validate"] = fits(validation, result.value, mean_validation);
+    report["validate"] = fits(*validation, result.value, "validate", mean_validation, plotted);
     report["validation_fit_percent"] = number_or_null(mean_validation);
   }
   nlohmann::json starts_json = nlohmann::json::array();
@@ -258,6 +267,17 @@ int run_identify(const cli::ParsedOptions& options) {
     if (!file || !(file << preset.dump(2) << "\n")) throw ConfigError(out + ": cannot write the preset");
     report["out"] = out;
   }
+  if (options.has("plot")) {
+    // A plot is an extra: without gnuplot (or a writable place) the fit and the preset still stand.
+    const std::string png = options.get("plot");
+    const std::string note = write_fit_plot(png, "hilbench identify --plant " + device.plant.name, plotted);
+    if (note.empty()) {
+      report["plot"] = png;
+    } else {
+      report["plot_note"] = note;
+      std::cerr << "hilbench identify: no plot " << png << ": " << note << std::endl;
+    }
+  }
   report["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::cout << report.dump(2) << std::endl;
   return 0;
@@ -283,7 +303,8 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"starts", "N", "optimiser starts: the given one, then drawn around it", "4"},
                 {"seed", "N", "seed of the drawn starts", "1"},
                 {"max-iterations", "N", "Levenberg-Marquardt iterations per start", "60"},
-                {"out", "PRESET.json", "write the identified preset (the base preset's file with the fitted values)", ""}},
+                {"out", "PRESET.json", "write the identified preset (the base preset's file with the fitted values)", ""},
+                {"plot", "FILE.png", "measured and simulated outputs of the fit and --validate data (gnuplot; FILE.plot.csv/.gp beside it)", ""}},
     .run = run_identify,
 });
 

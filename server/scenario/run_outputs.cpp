@@ -13,7 +13,7 @@ void write_run_outputs(const ScenarioRunner& runner, RunResult& result, const st
   trace.write_csv(dir / "trace.csv");
   if (plot) {
     // One panel per column signal asserted on or listed in "plot", in the file's order.
-    std::vector<PlotPanel> panels;
+    std::vector<TracePanel> panels;
     std::vector<std::string> names;
     SignalCatalog catalog;
     for (std::size_t c = 0; c < trace.columns().size(); ++c) catalog.add_column(trace.columns()[c].name, c, trace.columns()[c].unit);
@@ -30,7 +30,7 @@ void write_run_outputs(const ScenarioRunner& runner, RunResult& result, const st
         panels.push_back({name + (ref.unit.empty() ? "" : " (" + ref.unit + ")"), ref.column + 2, ref.scale, ref.wrap, {}});
         it = names.end() - 1;
       }
-      PlotPanel& p = panels[static_cast<std::size_t>(it - names.begin())];
+      TracePanel& p = panels[static_cast<std::size_t>(it - names.begin())];
       if (a == nullptr) return;
       if (a->near) p.lines.push_back(*a->near);
       if (a->ref && a->ref->constant()) p.lines.push_back(a->ref->steps.front().second);
