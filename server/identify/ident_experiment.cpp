@@ -41,7 +41,7 @@ ChannelRequest parse_channel_request(const std::string& text) {
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
     throw ConfigError("--measured " + text + ": expected COLUMN=SIGNAL or COLUMN=SIGNAL*SCALE");
   }
-  ChannelRequest request{text.substr(0, eq), text.substr(eq + 1), 1.0};
+  ChannelRequest request{text.substr(0, eq), text.substr(eq + 1), 1.0, 0.0};
   if (const auto star = request.signal.find('*'); star != std::string::npos) {
     const std::string scale = request.signal.substr(star + 1);
     request.signal.resize(star);
@@ -93,9 +93,9 @@ IdentExperiment read_csv_experiment(const std::filesystem::path& file, const Pla
     for (const auto& name : table.header) {
       const bool known = index_of_signal(model.state_specs(), name) != static_cast<std::size_t>(-1) ||
                          index_of_signal(model.output_specs(), name) != static_cast<std::size_t>(-1);
-      if (known) wanted.push_back({name, name, 1.0});
+      if (known) wanted.push_back({name, name, 1.0, 0.0});
     }
-    if (has_column("y_rad") && !model.state_specs().empty()) wanted.push_back({"y_rad", model.state_specs()[0].name, 1.0});
+    if (has_column("y_rad") && !model.state_specs().empty()) wanted.push_back({"y_rad", model.state_specs()[0].name, 1.0, 0.0});
   }
   if (wanted.empty()) {
     throw ConfigError(e.source + ": no measured column (expected y_rad or a column named as a state or output of " +
@@ -105,7 +105,7 @@ IdentExperiment read_csv_experiment(const std::filesystem::path& file, const Pla
     if (!has_column(request.column)) {
       throw ConfigError(e.source + ": no measured column '" + request.column + "' (columns: " + join(table.header, ", ") + ")");
     }
-    MeasuredChannel channel{.column = request.column, .signal = request.signal, .scale = request.scale, .values = {}};
+    MeasuredChannel channel{.column = request.column, .signal = request.signal, .scale = request.scale, .values = {}, .start = {}};
     resolve_signal(model, channel, e.source + ": --measured " + request.column);
     for (double v : table.numeric_column(request.column)) channel.values.push_back(request.scale * v);
     e.channels.push_back(std::move(channel));

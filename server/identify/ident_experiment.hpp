@@ -6,6 +6,7 @@
 // (record_experiment.hpp turns the device's bytes back into plant inputs and angles).
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct MeasuredChannel {
   double scale = 1.0;
   double offset = 0.0;
   std::vector<double> values;  // in model units, one per sample
+  // Where the simulation starts this state, when known better than the first sample: an encoder that
+  // still reads 0 is exactly at the pose it was zeroed at, not in the middle of its first count.
+  std::optional<double> start;
 };
 
 struct IdentExperiment {
@@ -48,6 +52,7 @@ struct ChannelRequest {
   std::string column;
   std::string signal;
   double scale = 1.0;
+  double count_offset = 0.0;  // added to the column before scaling (an encoder count's bin middle)
 };
 [[nodiscard]] ChannelRequest parse_channel_request(const std::string& text);
 

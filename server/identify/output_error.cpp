@@ -64,7 +64,7 @@ std::vector<std::vector<double>> OutputErrorProblem::run(const IdentExperiment& 
   // At rest, with the measured positions of the first sample (a boot's beeps may have nudged it).
   std::vector<double> x0 = rest_;
   for (const auto& c : e.channels) {
-    if (c.is_state) x0[c.index] = c.values.front();
+    if (c.is_state) x0[c.index] = c.start.value_or(c.values.front());
   }
   sim_->reset(e.input_start_s.front(), x0);
   std::vector<std::vector<double>> out(e.channels.size());

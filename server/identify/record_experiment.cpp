@@ -1,5 +1,6 @@
 #include "record_experiment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -47,6 +48,38 @@ std::string json_string_or(const nlohmann::json& j, std::initializer_list<const 
     at = &(*at)[key];
   }
   return at->is_string() ? at->get<std::string>() : fallback;
+}
+
+// Where the shafts were when the MCU last booted (its setup() zeroes the counters there; the AS5600's
+// zero is the resting angle). A record of serve or of a scenario journals every state the bench placed
+// ("# in" edits with a state, e.g. a scenario's boot_state) before the power-on, open or reset that booted
+// the MCU; with none, the simulator's own start, all states 0 (a served Furuta boots upright). A tap record
+// has no journal: a real rig boots at rest, hanging.
+std::vector<double> boot_state(const CsvTable& table, const PlantModel& model) {
+  const std::size_t n = model.state_specs().size();
+  std::vector<double> hanging(n, 0.0);
+  for (const auto& point : model.operating_points()) {
+    if (point.name == "hanging" && point.state.size() == n) hanging = point.state;
+  }
+  const std::string prefix = PacketRecorder::kInputPrefix;
+  bool journal = false;
+  std::vector<double> placed(n, 0.0), at_boot(n, 0.0);
+  for (const auto& [line, text] : table.comments) {
+    if (text.rfind(prefix, 0) != 0) continue;
+    const nlohmann::json in = nlohmann::json::parse(text.substr(prefix.size()), nullptr, false);
+    if (!in.is_object() || !in.contains("kind") || !in["kind"].is_string()) continue;
+    journal = true;
+    const std::string kind = in["kind"].get<std::string>();
+    if (kind == "edit" && in.contains("edit") && in["edit"].is_object() && in["edit"].contains("state")) {
+      const auto& x = in["edit"]["state"];
+      if (x.is_array() && x.size() == n && std::all_of(x.begin(), x.end(), [](const auto& v) { return v.is_number(); })) {
+        for (std::size_t i = 0; i < n; ++i) placed[i] = x[i].template get<double>();
+      }
+    } else if (kind == "power_on" || kind == "open" || kind == "reset") {
+      at_boot = placed;
+    }
+  }
+  return journal ? at_boot : hanging;
 }
 
 }  // namespace
@@ -119,7 +152,12 @@ IdentExperiment read_record_experiment(const std::filesystem::path& file, const 
     } else if (firmware == "encoder_motor") {
       const std::string input = json_string_or(device.device_json, {"actuator", "input"}, in_specs[0].name);
       const std::size_t i = index_of_signal(in_specs, input);
-      if (i == static_cast<std::size_t>(-1)) throw ConfigError(device.device_file.string() + ": actuator.input '" + input + "' is not an input of the model");
+      if (i >= in_specs.size()) throw ConfigError(device.device_file.string() + ": actuator.input '" + input + "' is not an input of the model");
+      // As the firmware writes the driver: clamped to actuator.limit (0: none), times actuator.scale
+      // (defaults of EncoderMotorConfig).
+      const double limit = json_number_or(device.device_json, {"actuator", "limit"}, 0.0);
+      const double scale = json_number_or(device.device_json, {"actuator", "scale"}, 1.0);
+      for (double& c : command) c = (limit > 0.0 ? std::clamp(c, -limit, limit) : c) * scale;
       input_columns[i] = command;
     } else {
       throw ConfigError(e.source + ": cannot decode the commands of firmware '" + firmware + "' into plant inputs (known: aeroshield, encoder_motor)");
@@ -136,33 +174,40 @@ IdentExperiment read_record_experiment(const std::filesystem::path& file, const 
   if (firmware == "aeroshield") {
     sensor_delay_s = json_number_or(device.device_json, {"timing", "i2c_read_us"}, 0.0) *
                      json_number_or(device.device_json, {"timing", "i2c_sample_fraction"}, 0.5) * kUsToS;
-    if (wanted.empty()) wanted.push_back({"output", "theta_rad", std::numbers::pi / 180.0});
+    if (wanted.empty()) wanted.push_back({"output", "theta_rad", std::numbers::pi / 180.0, 0.0});
   } else if (firmware == "encoder_motor") {
-    sensor_delay_s = json_number_or(device.device_json, {"timing", "encoder_read_us"}, 0.0) * kUsToS;
+    // The firmware latches the counters half-way through its encoder read (EncoderMotorFirmware::sample;
+    // 8 µs is EncoderMotorConfig's default).
+    sensor_delay_s = 0.5 * json_number_or(device.device_json, {"timing", "encoder_read_us"}, 8.0) * kUsToS;
     if (wanted.empty() && device.device_json.contains("encoders") && device.device_json["encoders"].is_array()) {
       for (const auto& enc : device.device_json["encoders"]) {
         const std::string field = json_string_or(enc, {"field"}, "");
         const std::string output = json_string_or(enc, {"output"}, "");
-        const std::string counts = json_string_or(enc, {"counts_per_turn"}, "");
-        if (field.empty() || output.empty() || counts.empty()) continue;
-        wanted.push_back({field, output, 2.0 * std::numbers::pi / p.get(counts)});
+        if (field.empty() || output.empty() || !enc.contains("counts_per_turn")) continue;
+        // counts_per_turn is a number or the name of a plant parameter, as the firmware reads it.
+        const auto& cpt_json = enc["counts_per_turn"];
+        const double cpt = cpt_json.is_string() ? p.get(cpt_json.get<std::string>()) : json_number_or(enc, {"counts_per_turn"}, NAN);
+        if (!(cpt >= 1.0)) throw ConfigError(device.device_file.string() + ": encoder '" + field + "': counts_per_turn must be >= 1");
+        const double direction = json_number_or(enc, {"direction"}, 1.0) < 0 ? -1.0 : 1.0;
+        // A quadrature counter floors (QuadratureEncoder::count): count n means the shaft is in
+        // [n, n+1) resolutions from its zero, so the bin's middle, n + 1/2, is the unbiased angle.
+        wanted.push_back({field, output, direction * 2.0 * std::numbers::pi / cpt, 0.5});
       }
     }
   }
   if (wanted.empty()) throw ConfigError(e.source + ": no measured signal known for device " + device.device + "; name one with --measured COLUMN=SIGNAL");
-  // The counters and the AS5600 are zeroed with the device hanging at rest: the offset is the rest's value.
-  std::vector<double> rest(model.state_specs().size(), 0.0);
-  for (const auto& point : model.operating_points()) {
-    if (point.name == "hanging" && point.state.size() == rest.size()) rest = point.state;
-  }
+  // The counters and the AS5600 read zero where the shafts were at boot: that state is the offset.
+  const std::vector<double> rest = boot_state(table, model);
   for (const auto& request : wanted) {
     if (!has_column(table, request.column)) {
       throw ConfigError(e.source + ": no measured column '" + request.column + "' (columns: " + join(table.header, ", ") + ")");
     }
-    MeasuredChannel channel{.column = request.column, .signal = request.signal, .scale = request.scale, .values = {}};
+    MeasuredChannel channel{.column = request.column, .signal = request.signal, .scale = request.scale, .values = {}, .start = {}};
     resolve_signal(model, channel, e.source + ": --measured " + request.column);
     if (channel.is_state) channel.offset = rest[channel.index];
-    for (double v : tail(table.numeric_column(request.column))) channel.values.push_back(request.scale * v + channel.offset);
+    const std::vector<double> raw = tail(table.numeric_column(request.column));
+    for (double v : raw) channel.values.push_back(request.scale * (v + request.count_offset) + channel.offset);
+    if (request.count_offset != 0.0 && !raw.empty() && raw.front() == 0.0) channel.start = channel.offset;
     e.channels.push_back(std::move(channel));
   }
   for (std::size_t k = 0; k < n; ++k) {
