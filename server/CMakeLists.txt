@@ -105,6 +105,18 @@ add_library(hilbench_server OBJECT
   commands/replay_command.cpp
   commands/rerun_command.cpp
   commands/lab_command.cpp
+  # A unit's twin: the serial-line tap and identification (listed last so the unity batches above are unchanged).
+  identify/ident_experiment.cpp
+  identify/record_experiment.cpp
+  identify/bounded_parameter.cpp
+  identify/output_error.cpp
+  identify/output_error_fit.cpp
+  identify/fit_plot.cpp
+  util/gnuplot_figure.cpp
+  commands/identify_command.cpp
+  tap/packet_framer.cpp
+  tap/tap_session.cpp
+  commands/tap_command.cpp
 )
 target_include_directories(hilbench_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(hilbench_server PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -27,6 +27,11 @@ ServeProcess::ServeProcess(const std::vector<std::string>& args, double ready_ti
   wait_ready(ready_timeout_s, false);
 }
 
+ServeProcess::ServeProcess(const std::string& subcommand, const std::vector<std::string>& args, double ready_timeout_s) {
+  spawn(subcommand, args);
+  wait_ready(ready_timeout_s, false);
+}
+
 ServeProcess ServeProcess::lab(const std::vector<std::string>& args, const std::string& seat, double ready_timeout_s) {
   ServeProcess p;
   p.seat_ = seat;

@@ -17,6 +17,8 @@ class ServeProcess {
   // slave() and final_stats() are then those of seat `seat`.
   static ServeProcess lab(const std::vector<std::string>& args, const std::string& seat, double ready_timeout_s = 20.0);
   ServeProcess(ServeProcess&& other) noexcept;
+  // Another subcommand that prints the same "ready LINK -> SLAVE (...)" line (`hilbench tap`).
+  ServeProcess(const std::string& subcommand, const std::vector<std::string>& args, double ready_timeout_s = 20.0);
   ~ServeProcess();
   ServeProcess(const ServeProcess&) = delete;
   ServeProcess& operator=(const ServeProcess&) = delete;
