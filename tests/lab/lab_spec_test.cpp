@@ -1,6 +1,7 @@
 // Lab files: every mistake named with its own message before any seat starts (lab/lab_spec.hpp).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "core/config_error.hpp"
@@ -132,6 +133,13 @@ TEST(LabSpec, TheShortFormNamesSeatsAndNumbersTheirLinksPortsAndSeeds) {
   EXPECT_THROW((void)short_lab_json(s), ConfigError);
   s.seats = 0;
   EXPECT_THROW((void)short_lab_json(s), ConfigError);
+}
+
+TEST(LabSpec, TheShippedLabFilesParse) {
+  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(HILBENCH_SOURCE_DIR) / "fixtures" / "labs")) {
+    const LabSpec spec = read_lab_file(entry.path());
+    EXPECT_FALSE(spec.seats.empty()) << entry.path();
+  }
 }
 
 }  // namespace

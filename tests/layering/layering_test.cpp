@@ -41,15 +41,16 @@ const std::map<std::string, std::set<std::string>> kServerAllowed{
     {"emulated", {"device", "faults", "mcu"}},   // the protocol-level firmwares (one per kind)
     {"control", {"transport"}},                  // the NDJSON control channel's socket
     {"http", {"transport", "util"}},             // the dashboard's server
-    {"serve", {"control", "device", "faults", "http", "mcu", "realtime", "transport", "util"}},
+    {"trace", {"mcu", "util"}},                   // --vcd: the VCD writer and the signals of a device and a plant
+    {"serve", {"control", "device", "faults", "http", "mcu", "realtime", "trace", "transport", "util"}},
     {"scenario", {"serve", "device", "faults", "mcu", "transport", "util"}},
     {"rerun", {"device", "mcu", "serve", "util"}},  // a packet record replayed: the device rebuilt, control requests made again
     {"lab", {"control", "device", "http", "realtime", "serve", "transport"}},  // many serve sessions, one control channel and grid
     {"identify", {"device", "emulated", "mcu", "util"}},  // output-error fits of recorded experiments
     {"tap", {"device", "mcu", "realtime", "transport", "util"}},  // a real device's serial line passed through and recorded
-    {"simavr", {"cli", "device", "emulated", "faults", "mcu", "realtime", "transport", "util"}},
+    {"simavr", {"cli", "device", "emulated", "faults", "mcu", "realtime", "trace", "transport", "util"}},
     {"commands", {"cli", "control", "device", "emulated", "faults", "http", "identify", "lab", "mcu", "realtime", "rerun", "scenario", "serve", "simavr", "tap",
-                  "transport", "util"}},
+                  "trace", "transport", "util"}},
 };
 
 // The directories an include is looked up in, after the including file's own: the targets' include paths.
