@@ -51,6 +51,10 @@ class PtyTransport final : public SerialTransport {
     // sees exactly the bytes sent, with no echo and no CR/LF translation.
     if (!configure_raw(fd, baud)) throw std::system_error(errno, std::generic_category(), "cannot configure " + slave_);
     delivery_latency_ns_ = measure_delivery_latency();
+    // Watched before the link exists, so that no host can open it unseen: a host may open the link
+    // as soon as it appears, before start() (a script polling for the file, a tap started after its
+    // ready line). Events are handled from start() on.
+    watch_id_ = watcher_->add(slave_, [this](std::uint32_t mask, std::int64_t now) { on_event(mask, now); });
     make_link();
   }
 
@@ -58,7 +62,8 @@ class PtyTransport final : public SerialTransport {
 
   void start(TransportHandlers handlers) override {
     handlers_ = std::move(handlers);
-    watch_id_ = watcher_->add(slave_, [this](std::uint32_t mask, std::int64_t now) { on_event(mask, now); });
+    started_ = true;
+    if (opens_ > 0) host_arrived(opened_before_start_);  // a host that came before start()
   }
 
   std::size_t write(std::span<const std::uint8_t> bytes) override {
@@ -136,6 +141,11 @@ class PtyTransport final : public SerialTransport {
 
   void on_event(std::uint32_t mask, std::int64_t now) {
     if (stopped_) return;
+    if (!started_) {
+      if ((mask & IN_OPEN) != 0 && opens_++ == 0) opened_before_start_ = now;
+      if ((mask & (IN_CLOSE_WRITE | IN_CLOSE_NOWRITE)) != 0 && opens_ > 0) --opens_;
+      return;
+    }
     if ((mask & IN_OPEN) != 0) {
       if (opens_++ == 0) host_arrived(now);
     } else if ((mask & (IN_CLOSE_WRITE | IN_CLOSE_NOWRITE)) != 0 && opens_ > 0) {
@@ -184,6 +194,8 @@ class PtyTransport final : public SerialTransport {
   boost::asio::steady_timer watch_;
   std::shared_ptr<PtyOpenWatcher> watcher_;  // the io_context's one inotify instance
   int watch_id_ = -1;
+  bool started_ = false;
+  std::int64_t opened_before_start_ = 0;
   int opens_ = 0;
   std::int64_t delivery_latency_ns_ = 0;  // open file descriptions of the slave held by other processes
   bool reading_ = false;
