@@ -62,7 +62,7 @@ ServeOptions parse_serve_options(const cli::ParsedOptions& o) {
   if (o.has("pwm")) d.pwm = o.get("pwm");
   if (auto v = o.find("integrator")) d.integrator = {{"method", *v}};  // validated when the plant loads
   s.realtime = !o.has("no-realtime");
-  s.pacing = parse_pacing(o.get("pacing"), "hilbench serve");
+  s.pacing = parse_pacing(o.get("pacing"), "--pacing");
   if (auto v = o.find("control")) s.control = *v;
   if (auto v = o.find("control-token")) s.control_token = *v;
   if (auto v = o.find("http")) s.http = *v;

@@ -3,7 +3,9 @@
 // a TxScheduler (its own real-time thread, a spin before each deadline: `--pacing precise`, serve's
 // default) or one queue of a ReleaseService (one thread for many devices, timer wake-ups batched, no
 // spin: `--pacing batched`, the lab's default). The real clock of a serve session owns one.
+#include <algorithm>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <span>
@@ -17,8 +19,21 @@ namespace hilbench {
 
 enum class Pacing { precise, batched };
 [[nodiscard]] const char* pacing_name(Pacing pacing);
-// "precise" | "batched"; ConfigError "WHERE: --pacing: expected precise or batched, got 'x'".
+// "precise" | "batched"; ConfigError "WHERE: expected precise or batched, got 'x'" (WHERE: "--pacing",
+// "lab.json: pacing").
 [[nodiscard]] Pacing parse_pacing(const std::string& text, const std::string& where);
+
+// A reset at bench time t: erases from `queue` (release order) every byte not released by then, adds
+// the packets they would have completed to `lost`, returns how many bytes. Both releasers' drop_after.
+inline std::size_t erase_after(std::deque<ScheduledByte>& queue, std::int64_t t_ns, std::vector<std::shared_ptr<PacketRecord>>& lost) {
+  const auto first = std::find_if(queue.begin(), queue.end(), [&](const ScheduledByte& b) { return b.release > t_ns; });
+  for (auto it = first; it != queue.end(); ++it) {
+    if (it->completes) lost.push_back(it->completes);
+  }
+  const auto n = static_cast<std::size_t>(std::distance(first, queue.end()));
+  queue.erase(first, queue.end());
+  return n;
+}
 
 class ByteReleaser {
  public:

@@ -18,7 +18,7 @@ const char* pacing_name(Pacing pacing) { return pacing == Pacing::precise ? "pre
 Pacing parse_pacing(const std::string& text, const std::string& where) {
   if (text == "precise") return Pacing::precise;
   if (text == "batched") return Pacing::batched;
-  throw ConfigError(where + ": --pacing: expected precise or batched, got '" + text + "'");
+  throw ConfigError(where + ": expected precise or batched, got '" + text + "'");
 }
 
 // One device's bytes, in release order. Guarded by the service's mutex.
@@ -52,12 +52,7 @@ class ReleaseService::Queue final : public ByteReleaser {
     std::size_t n = 0;
     {
       std::lock_guard lock(service_.mutex_);
-      const auto first = std::find_if(queue_.begin(), queue_.end(), [&](const auto& b) { return b.release > t_ns; });
-      for (auto it = first; it != queue_.end(); ++it) {
-        if (it->completes) lost.push_back(it->completes);
-      }
-      n = static_cast<std::size_t>(std::distance(first, queue_.end()));
-      queue_.erase(first, queue_.end());
+      n = erase_after(queue_, t_ns, lost);
     }
     for (const auto& record : lost) completed_(record, monotonic_ns() - epoch_ns_, false);
     return n;

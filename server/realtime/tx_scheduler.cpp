@@ -48,12 +48,7 @@ std::size_t TxScheduler::drop_after(std::int64_t t_ns) {
   std::size_t n = 0;
   {
     std::lock_guard lock(mutex_);
-    const auto first = std::find_if(queue_.begin(), queue_.end(), [&](const auto& b) { return b.release > t_ns; });
-    for (auto it = first; it != queue_.end(); ++it) {
-      if (it->completes) lost.push_back(it->completes);
-    }
-    n = static_cast<std::size_t>(std::distance(first, queue_.end()));
-    queue_.erase(first, queue_.end());
+    n = erase_after(queue_, t_ns, lost);
   }
   for (const auto& record : lost) completed_(record, monotonic_ns() - epoch_ns_, false);
   return n;
