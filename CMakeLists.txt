@@ -22,6 +22,11 @@ option(HILBENCH_WERROR "Treat warnings as errors" ON)
 option(HILBENCH_UNITY "Compile sources in unity batches (faster full builds)" ON)
 set(HILBENCH_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per unity batch")
 option(HILBENCH_BENCHMARKS "Build the benchmark programs (build/tests/bench_*)" ON)
+# RelWithDebInfo's -g writes full debug information (types, variables): a quarter of a server file's compile
+# time here (a unity batch of server/: 12.4 s of CPU with -g, 9.5 s with -g1) and most of the 170 MB binary.
+# Line tables (-g1) are what backtraces, sanitizer reports and perf need; configure with
+# -DHILBENCH_FULL_DEBUG_INFO=ON (or a Debug build) to step through hilbench itself in gdb with its variables.
+option(HILBENCH_FULL_DEBUG_INFO "RelWithDebInfo with full -g instead of line tables (-g1)" OFF)
 if(HILBENCH_UNITY)
   set(CMAKE_UNITY_BUILD ON)
   set(CMAKE_UNITY_BUILD_BATCH_SIZE ${HILBENCH_UNITY_BATCH_SIZE})
@@ -36,6 +41,10 @@ if(HILBENCH_HAVE_LLD)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(NOT HILBENCH_FULL_DEBUG_INFO)
+  # After CMAKE_CXX_FLAGS_RELWITHDEBINFO's -g on the command line, so this level wins (GCC and clang).
+  add_compile_options($<$<CONFIG:RelWithDebInfo>:-g1>)
+endif()
 if(HILBENCH_WERROR)
   add_compile_options(-Werror)
 endif()
