@@ -11,6 +11,8 @@ add_library(hilbench_plant OBJECT
   arkode_integrator.cpp
   rk4_integrator.cpp
   plant_simulator.cpp
+  parameter_sensitivity.cpp
+  sensitivity_plant.cpp
   zoh_run.cpp
   analysis/operating_point_lookup.cpp
   analysis/linearization.cpp

@@ -24,7 +24,9 @@ std::string describe_range(const ParameterSpec& spec) {
 }
 
 ParameterSet::ParameterSet(std::span<const ParameterSpec> schema)
-    : schema_(schema), values_(schema.size(), std::numeric_limits<double>::quiet_NaN()) {}
+    : schema_(schema), values_(schema.size(), std::numeric_limits<double>::quiet_NaN()) {
+  for (std::size_t i = 0; i < schema_.size(); ++i) values_[i] = schema_[i].when_absent;
+}
 
 std::size_t ParameterSet::index_of(const std::string& name) const {
   for (std::size_t i = 0; i < schema_.size(); ++i) {
@@ -78,7 +80,9 @@ void ParameterSet::apply_json(const nlohmann::json& object, const std::string& w
   }
   if (require_all) {
     for (const auto& spec : schema_) {
-      if (!object.contains(spec.name)) {
+      if (!object.contains(spec.name) && std::isfinite(spec.when_absent)) {
+        values_[index_of(spec.name)] = spec.when_absent;
+      } else if (!object.contains(spec.name)) {
         throw ConfigError(where + "." + spec.name + ": missing key (expected " + describe_range(spec) +
                           ", " + spec.unit + ": " + spec.meaning + ")");
       }

@@ -22,6 +22,10 @@ struct ParameterSpec {
   // determines (friction, gains, time constants), not geometry the data cannot separate or constants of
   // the rig's build (stopper angles, encoder resolution, supply limits).
   bool identifiable = false;
+  // The value a plant file that omits the key gets: NaN (the key is required) except for the terms of a
+  // model structure that is off by default (a thrust nonlinearity, say), whose value here switches the term
+  // off. Presets written before the term existed keep loading, bit for bit the same plant.
+  double when_absent = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Parameter values by index in the schema order (the model reads them by index, fast) and by name.
@@ -38,8 +42,8 @@ class ParameterSet {
   [[nodiscard]] nlohmann::json to_json() const;
 
   // Applies every key of `object`. `where` prefixes messages ("plants/x.json: params").
-  // With require_all, each schema key must be present (a complete plant file); otherwise a partial
-  // override. Unknown keys, wrong types and out-of-range values are errors.
+  // With require_all, each schema key must be present (a complete plant file) unless its spec gives a
+  // value when_absent; otherwise a partial override. Unknown keys, wrong types and out-of-range values are errors.
   void apply_json(const nlohmann::json& object, const std::string& where, bool require_all);
 
  private:

@@ -15,6 +15,8 @@
 
 namespace hilbench {
 
+class ParameterSensitivity;  // parameter_sensitivity.hpp
+
 struct SignalSpec {
   std::string name;
   std::string unit;
@@ -93,6 +95,13 @@ class PlantModel {
     (void)guard, (void)ctx, (void)x, (void)mode;
     return false;
   }
+  // The same for an event the integrator's root finder located (its instant depends on the trajectory),
+  // as opposed to one fired where a restart found its guard already past zero (an input change: a fixed
+  // instant). The jump is the same; only a model carrying parameter sensitivities (SensitivityPlant)
+  // treats them differently, as the instant of a located event moves with the parameters.
+  virtual bool on_located_event(std::size_t guard, EvalContext& ctx, std::span<double> x, std::span<int> mode) const {
+    return on_event(guard, ctx, x, mode);
+  }
   // Makes a state consistent with the mode after an external edit (a tap or a hold release).
   virtual void on_state_edited(std::span<double> x, std::span<int> mode) const { (void)x, (void)mode; }
 
@@ -103,6 +112,11 @@ class PlantModel {
 
   // The named operating points this model can be linearised about; none by default.
   [[nodiscard]] virtual std::vector<OperatingPoint> operating_points() const { return {}; }
+
+  // The derivatives of the model's equations with respect to its parameters, for forward sensitivities
+  // (`hilbench identify`'s exact Jacobian); nullptr for a model that does not provide them.
+  [[nodiscard]] virtual const ParameterSensitivity* parameter_sensitivity() const { return nullptr; }
+  [[nodiscard]] virtual ParameterSensitivity* parameter_sensitivity() { return nullptr; }
 
   // Mechanical energy in joules (for conservation checks); NaN if the model does not define one.
   [[nodiscard]] virtual double mechanical_energy(std::span<const double> x) const = 0;

@@ -138,7 +138,7 @@ void PlantSimulator::integrate_to(double t) {
     }
     ++event_counts_[*result.guard];
     EvalContext ctx = context();
-    if (model_->on_event(*result.guard, ctx, x_, mode_)) needs_restart_ = true;
+    if (model_->on_located_event(*result.guard, ctx, x_, mode_)) needs_restart_ = true;
     if (++events > kMaxEventsPerAdvance) throw std::runtime_error("too many events in one interval (Zeno behaviour)");
   }
   t_ = t;

@@ -15,21 +15,24 @@
 
 namespace hilbench {
 
-struct FurutaInertia {
-  double arm_inertia = 0.0;  // arm and rotor about the motor axis (seed 000's I1zt)
-  double pendulum_mass = 0.0;
-  double arm_length = 0.0;   // motor axis to the pendulum's plane (l1)
-  double pendulum_com = 0.0; // pendulum pivot to its centre of mass (l2c)
-  double i2xx = 0.0, i2yy = 0.0, i2zz = 0.0, i2xz = 0.0;  // pendulum about its COM, report frame
-  double gravity = 9.81;
+// T: double, or a seeded autodiff scalar for parameter sensitivities (autodiff_plant.hpp).
+template <class T>
+struct BasicFurutaInertia {
+  T arm_inertia = T(0.0);  // arm and rotor about the motor axis (seed 000's I1zt)
+  T pendulum_mass = T(0.0);
+  T arm_length = T(0.0);   // motor axis to the pendulum's plane (l1)
+  T pendulum_com = T(0.0); // pendulum pivot to its centre of mass (l2c)
+  T i2xx = T(0.0), i2yy = T(0.0), i2zz = T(0.0), i2xz = T(0.0);  // pendulum about its COM, report frame
+  T gravity = T(9.81);
 
-  [[nodiscard]] double c1() const { return i2zz + pendulum_mass * pendulum_com * pendulum_com; }
-  [[nodiscard]] double c2() const { return i2yy + pendulum_mass * pendulum_com * pendulum_com; }
-  [[nodiscard]] double c3() const { return pendulum_mass * arm_length * pendulum_com - i2xz; }
-  [[nodiscard]] double c4() const { return pendulum_mass * gravity * pendulum_com; }
+  [[nodiscard]] T c1() const { return i2zz + pendulum_mass * pendulum_com * pendulum_com; }
+  [[nodiscard]] T c2() const { return i2yy + pendulum_mass * pendulum_com * pendulum_com; }
+  [[nodiscard]] T c3() const { return pendulum_mass * arm_length * pendulum_com - i2xz; }
+  [[nodiscard]] T c4() const { return pendulum_mass * gravity * pendulum_com; }
   // C5 = the arm-axis inertia with the pendulum upright (M11 at α = 0).
-  [[nodiscard]] double c5() const { return arm_inertia + i2xx + pendulum_mass * arm_length * arm_length; }
+  [[nodiscard]] T c5() const { return arm_inertia + i2xx + pendulum_mass * arm_length * arm_length; }
 };
+using FurutaInertia = BasicFurutaInertia<double>;
 
 template <class S>
 struct FurutaTerms {
@@ -37,13 +40,13 @@ struct FurutaTerms {
   S h1, h2;         // Coriolis, centrifugal and gravity terms, on the left-hand side
 };
 
-template <class S>
-FurutaTerms<S> furuta_terms(const FurutaInertia& p, const S& alpha, const S& theta_dot, const S& alpha_dot) {
+template <class S, class T>
+FurutaTerms<S> furuta_terms(const BasicFurutaInertia<T>& p, const S& alpha, const S& theta_dot, const S& alpha_dot) {
   using std::cos;
   using std::sin;
   const S s = sin(alpha);
   const S c = cos(alpha);
-  const double c2_minus_ixx = p.c2() - p.i2xx;
+  const T c2_minus_ixx = p.c2() - p.i2xx;
   FurutaTerms<S> t;
   t.m11 = p.arm_inertia + p.pendulum_mass * p.arm_length * p.arm_length + p.c2() * s * s + p.i2xx * c * c;
   t.m12 = p.c3() * c;
@@ -78,10 +81,10 @@ void furuta_accelerations(const FurutaTerms<S>& t, const S& q1, const S& q2, boo
 
 // The friction torque a stuck joint must supply to keep it at rest, from its own row of the equations
 // with the accelerations above: M_j q̈ + h_j = Q_j + τ_f.
-inline double holding_torque(const FurutaTerms<double>& t, bool arm, double q_without_coulomb, double theta_ddot,
-                             double alpha_ddot) {
-  return arm ? t.m11 * theta_ddot + t.m12 * alpha_ddot + t.h1 - q_without_coulomb
-             : t.m12 * theta_ddot + t.m22 * alpha_ddot + t.h2 - q_without_coulomb;
+template <class S>
+S holding_torque(const FurutaTerms<S>& t, bool arm, const S& q_without_coulomb, const S& theta_ddot, const S& alpha_ddot) {
+  if (arm) return t.m11 * theta_ddot + t.m12 * alpha_ddot + t.h1 - q_without_coulomb;
+  return t.m12 * theta_ddot + t.m22 * alpha_ddot + t.h2 - q_without_coulomb;
 }
 
 }  // namespace hilbench

@@ -29,12 +29,14 @@ namespace hilbench {
 
 enum JointMode : int { joint_reverse = -1, joint_stuck = 0, joint_forward = 1, joint_smooth = 2 };
 
-struct JointFriction {
-  double coulomb_forward = 0.0;  // N m, opposing positive speed
-  double coulomb_reverse = 0.0;  // N m, opposing negative speed
-  double viscous_forward = 0.0;  // N m s/rad, for positive speed
-  double viscous_reverse = 0.0;  // N m s/rad, for negative speed
-  double static_ratio = 1.0;     // break-away level / kinetic level
+// T: double, or a seeded autodiff scalar for parameter sensitivities (autodiff_plant.hpp).
+template <class T>
+struct BasicJointFriction {
+  T coulomb_forward = T(0.0);  // N m, opposing positive speed
+  T coulomb_reverse = T(0.0);  // N m, opposing negative speed
+  T viscous_forward = T(0.0);  // N m s/rad, for positive speed
+  T viscous_reverse = T(0.0);  // N m s/rad, for negative speed
+  T static_ratio = T(1.0);     // break-away level / kinetic level
 
   template <class S>
   [[nodiscard]] S torque(int mode, const S& speed) const {
@@ -47,8 +49,10 @@ struct JointFriction {
   }
 
   // Guard margins while stuck: each falls through zero when holding needs more than static friction gives.
-  [[nodiscard]] double forward_break_margin(double holding) const { return holding + static_ratio * coulomb_forward; }
-  [[nodiscard]] double reverse_break_margin(double holding) const { return static_ratio * coulomb_reverse - holding; }
+  template <class S>
+  [[nodiscard]] S forward_break_margin(const S& holding) const { return holding + static_ratio * coulomb_forward; }
+  template <class S>
+  [[nodiscard]] S reverse_break_margin(const S& holding) const { return static_ratio * coulomb_reverse - holding; }
 
   // The mode a joint at zero speed takes given the friction torque that would hold it.
   [[nodiscard]] int mode_at_rest(double holding) const {
@@ -57,5 +61,7 @@ struct JointFriction {
     return joint_stuck;
   }
 };
+
+using JointFriction = BasicJointFriction<double>;
 
 }  // namespace hilbench

@@ -74,10 +74,6 @@ const std::array<ParameterSpec, Model::param_count> kParams{{
 HILBENCH_REGISTRATION = register_plant_model<FurutaSeed000Model>(
     "furuta-seed000", "Michigan rotary (Furuta) pendulum (seed 000): two-link model, stick-slip friction, current driver");
 
-constexpr std::size_t speed_state(Model::Joint joint) {
-  return joint == Model::arm_joint ? Model::theta_dot : Model::alpha_dot;
-}
-
 constexpr furuta_stick_slip::SpeedStates kSpeedStates{Model::theta_dot, Model::alpha_dot};
 static_assert(Model::guard_count == furuta_stick_slip::kGuardCount && Model::pendulum_stop == furuta_stick_slip::kGuardsPerJoint);
 
@@ -93,13 +89,7 @@ std::span<const ParameterSpec> FurutaSeed000Model::parameter_specs() const { ret
 std::span<const GuardSpec> FurutaSeed000Model::guard_specs() const { return kGuards; }
 
 void FurutaSeed000Model::parameters_changed() {
-  const ParameterSet& p = params_;
-  inertia_ = {p[arm_inertia],  p[pendulum_mass], p[arm_length],   p[pendulum_com], p[pendulum_ixx],
-              p[pendulum_iyy], p[pendulum_izz],  p[pendulum_ixz], p[gravity]};
-  friction_[arm_joint] = {p[arm_coulomb_forward], p[arm_coulomb_reverse], p[arm_viscous_forward],
-                          p[arm_viscous_reverse], p[static_ratio]};
-  friction_[pendulum_joint] = {p[pendulum_coulomb], p[pendulum_coulomb], p[pendulum_viscous], p[pendulum_viscous],
-                               p[static_ratio]};
+  k_ = coefficients_of<double>([this](std::size_t index) { return params_[index]; });
 }
 
 void FurutaSeed000Model::condition_inputs(std::span<double> u) const {
@@ -109,31 +99,16 @@ void FurutaSeed000Model::condition_inputs(std::span<double> u) const {
 
 auto FurutaSeed000Model::holding_for(const EvalContext& ctx) const {
   return [this, &ctx](std::size_t joint, std::span<const double> x, std::span<const int> mode) {
-    return holding_torque_of(static_cast<Joint>(joint), ctx, x, mode);
+    return holding_with<double>(k_, static_cast<Joint>(joint), ctx, x.data(), mode);
   };
 }
 
-double FurutaSeed000Model::holding_torque_of(Joint joint, const EvalContext& ctx, std::span<const double> x,
-                                             std::span<const int> mode) const {
-  std::array<double, state_count> at_rest{x[theta], x[theta_dot], x[alpha], x[alpha_dot]};
-  at_rest[speed_state(joint)] = 0.0;
-  const int arm_mode = joint == arm_joint ? joint_stuck : mode[arm_joint];
-  const int pendulum_mode = joint == pendulum_joint ? joint_stuck : mode[pendulum_joint];
-  const auto t = furuta_terms<double>(inertia_, at_rest[alpha], at_rest[theta_dot], at_rest[alpha_dot]);
-  const double q1 = generalised_arm_torque<double>(ctx, at_rest[theta_dot]) +
-                    friction_[arm_joint].torque<double>(arm_mode, at_rest[theta_dot]);
-  const double q2 = ctx.d[pendulum_torque] + friction_[pendulum_joint].torque<double>(pendulum_mode, at_rest[alpha_dot]);
-  double theta_ddot = 0.0, alpha_ddot = 0.0;
-  furuta_accelerations<double>(t, q1, q2, arm_mode == joint_stuck, pendulum_mode == joint_stuck, theta_ddot, alpha_ddot);
-  return holding_torque(t, joint == arm_joint, joint == arm_joint ? q1 : q2, theta_ddot, alpha_ddot);
-}
-
 void FurutaSeed000Model::guards(const EvalContext& ctx, std::span<const double> x, std::span<double> g) const {
-  furuta_stick_slip::guards(friction_, kSpeedStates, x, ctx.mode, holding_for(ctx), g);
+  furuta_stick_slip::guards(k_.friction, kSpeedStates, x, ctx.mode, holding_for(ctx), g);
 }
 
 bool FurutaSeed000Model::on_event(std::size_t guard, EvalContext& ctx, std::span<double> x, std::span<int> mode) const {
-  return furuta_stick_slip::on_event(friction_, kSpeedStates, guard, x, mode, holding_for(ctx));
+  return furuta_stick_slip::on_event(k_.friction, kSpeedStates, guard, x, mode, holding_for(ctx));
 }
 
 void FurutaSeed000Model::on_state_edited(std::span<double> x, std::span<int> mode) const {
@@ -145,17 +120,30 @@ void FurutaSeed000Model::outputs(const EvalContext& ctx, std::span<const double>
   y[0] = x[theta];
   y[1] = x[alpha];
   y[2] = current;
-  y[3] = params_[torque_constant] * current;
+  y[3] = k_.torque_constant * current;
   y[4] = ctx.mode.empty() ? 0.0 : ctx.mode[arm_joint];
   y[5] = ctx.mode.empty() ? 0.0 : ctx.mode[pendulum_joint];
 }
 
 double FurutaSeed000Model::mechanical_energy(std::span<const double> x) const {
   // ½ q̇ᵀ M q̇ + C4 (cos α − 1): zero upright at rest, −2·C4 hanging at rest (the appendix totalEnergy).
-  const auto t = furuta_terms<double>(inertia_, x[alpha], x[theta_dot], x[alpha_dot]);
+  const auto t = furuta_terms<double>(k_.inertia, x[alpha], x[theta_dot], x[alpha_dot]);
   const double kinetic = 0.5 * t.m11 * x[theta_dot] * x[theta_dot] + t.m12 * x[theta_dot] * x[alpha_dot] +
                          0.5 * t.m22 * x[alpha_dot] * x[alpha_dot];
-  return kinetic + inertia_.c4() * (std::cos(x[alpha]) - 1.0);
+  return kinetic + k_.inertia.c4() * (std::cos(x[alpha]) - 1.0);
+}
+
+bool FurutaSeed000Model::differentiable(std::size_t index) const {
+  // The command limit only clamps the input; the encoder resolutions are the sensors', not the dynamics'.
+  return index < param_count && index != command_limit && index != theta_counts_per_turn && index != alpha_counts_per_turn;
+}
+
+void FurutaSeed000Model::jump_tangent(std::size_t guard, const EvalContext&, std::span<const double>, const EvalContext&,
+                                      std::span<double> v, std::size_t m) const {
+  // A joint's speed reaching zero sets that speed to zero; a break-away changes only the mode.
+  if (guard % furuta_stick_slip::kGuardsPerJoint != 0) return;
+  const std::size_t speed = guard == arm_stop ? theta_dot : alpha_dot;
+  for (std::size_t j = 0; j < m; ++j) v[speed * m + j] = 0.0;
 }
 
 std::vector<OperatingPoint> FurutaSeed000Model::operating_points() const {

@@ -198,6 +198,14 @@ int run_identify(const cli::ParsedOptions& options) {
   std::vector<std::size_t> indices;
   for (const auto& p : params) indices.push_back(p.index);
   OutputErrorProblem problem(device.plant, data, indices);
+  const std::string gradient = options.get("gradient");
+  if (gradient == "central-difference") {
+    problem.drop_sensitivities("--gradient central-difference");
+  } else if (gradient == "sensitivity" && !problem.has_sensitivities()) {
+    throw ConfigError("--gradient sensitivity: " + problem.sensitivity_note());
+  } else if (gradient != "auto" && gradient != "sensitivity") {
+    throw cli::UsageError("hilbench identify: --gradient " + gradient + ": expected auto, sensitivity or central-difference");
+  }
   std::vector<double> starts;
   for (const auto& p : params) starts.push_back(p.start);
   if (const auto lost = unidentifiable_parameters(problem, params, starts); !lost.empty()) {
@@ -248,7 +256,10 @@ int run_identify(const cli::ParsedOptions& options) {
   report["starts"] = starts_json;
   report["best_start"] = result.best_start;
   report["iterations"] = result.iterations;
+  report["gradient"] = result.gradient;
+  if (!problem.has_sensitivities()) report["gradient_note"] = problem.sensitivity_note();
   report["simulations"] = problem.simulations();
+  report["sensitivity_simulations"] = problem.sensitivity_simulations();
   report["residual_sd"] = result.residual_sd;
   if (!notes.empty()) report["notes"] = notes;
 
@@ -303,6 +314,8 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"starts", "N", "optimiser starts: the given one, then drawn around it", "4"},
                 {"seed", "N", "seed of the drawn starts", "1"},
                 {"max-iterations", "N", "Levenberg-Marquardt iterations per start", "60"},
+                {"gradient", "auto|sensitivity|central-difference",
+                 "the Jacobian: forward sensitivities where the model has them (auto), or central differences", "auto"},
                 {"out", "PRESET.json", "write the identified preset (the base preset's file with the fitted values)", ""},
                 {"plot", "FILE.png", "measured and simulated outputs of the fit and --validate data (gnuplot; FILE.plot.csv/.gp beside it)", ""}},
     .run = run_identify,

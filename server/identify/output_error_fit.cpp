@@ -13,26 +13,50 @@ namespace hilbench {
 
 namespace {
 
-constexpr double kStepZ = 1e-4;  // central-difference step in z: a 1e-4 relative change of a positive parameter
-
 std::vector<double> values_of(const std::vector<BoundedParameter>& params, const Eigen::VectorXd& z) {
   std::vector<double> v;
   for (std::size_t i = 0; i < params.size(); ++i) v.push_back(params[i].to_value(z[static_cast<Eigen::Index>(i)]));
   return v;
 }
 
-Eigen::MatrixXd jacobian_z(OutputErrorProblem& problem, const std::vector<BoundedParameter>& params, const Eigen::VectorXd& z) {
+Eigen::MatrixXd central_difference_jacobian_z(OutputErrorProblem& problem, const std::vector<BoundedParameter>& params, const Eigen::VectorXd& z,
+                                             double step = kCentralDifferenceStepZ) {
   const auto m = static_cast<Eigen::Index>(problem.residual_count());
   Eigen::MatrixXd j(m, static_cast<Eigen::Index>(params.size()));
   for (Eigen::Index i = 0; i < j.cols(); ++i) {
     Eigen::VectorXd plus = z, minus = z;
-    plus[i] += kStepZ;
-    minus[i] -= kStepZ;
+    plus[i] += step;
+    minus[i] -= step;
     const auto rp = problem.residuals(values_of(params, plus));
     const auto rm = problem.residuals(values_of(params, minus));
-    for (Eigen::Index k = 0; k < m; ++k) j(k, i) = (rp[static_cast<std::size_t>(k)] - rm[static_cast<std::size_t>(k)]) / (2.0 * kStepZ);
+    for (Eigen::Index k = 0; k < m; ++k) j(k, i) = (rp[static_cast<std::size_t>(k)] - rm[static_cast<std::size_t>(k)]) / (2.0 * step);
   }
   return j;
+}
+
+// ∂r/∂z: the sensitivities' ∂r/∂p chained through the coordinate (∂p/∂z, bounded_parameter.hpp), or
+// central differences in z.
+Eigen::MatrixXd jacobian_z(OutputErrorProblem& problem, const std::vector<BoundedParameter>& params, const Eigen::VectorXd& z) {
+  if (!problem.has_sensitivities()) return central_difference_jacobian_z(problem, params, z);
+  const auto rows = static_cast<Eigen::Index>(problem.residual_count()), cols = static_cast<Eigen::Index>(params.size());
+  const std::vector<double> dp = problem.residual_jacobian(values_of(params, z));
+  Eigen::MatrixXd j = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(dp.data(), rows, cols);
+  for (Eigen::Index i = 0; i < cols; ++i) j.col(i) *= params[static_cast<std::size_t>(i)].dvalue_dz(z[i]);
+  return j;
+}
+
+std::vector<double> row_major(const Eigen::MatrixXd& j) {
+  std::vector<double> out;
+  for (Eigen::Index r = 0; r < j.rows(); ++r) {
+    for (Eigen::Index c = 0; c < j.cols(); ++c) out.push_back(j(r, c));
+  }
+  return out;
+}
+
+Eigen::VectorXd z_of(const std::vector<BoundedParameter>& params, const std::vector<double>& values) {
+  Eigen::VectorXd z(static_cast<Eigen::Index>(params.size()));
+  for (std::size_t i = 0; i < params.size(); ++i) z[static_cast<Eigen::Index>(i)] = params[i].to_z(values[i]);
+  return z;
 }
 
 Eigen::MatrixXd to_value_units(const std::vector<BoundedParameter>& params, const Eigen::VectorXd& z, Eigen::MatrixXd j) {
@@ -79,20 +103,21 @@ double half_sum_squares(const std::vector<double>& r) {
 
 std::vector<double> residual_jacobian(OutputErrorProblem& problem, const std::vector<BoundedParameter>& params,
                                       const std::vector<double>& values) {
-  Eigen::VectorXd z(static_cast<Eigen::Index>(params.size()));
-  for (std::size_t i = 0; i < params.size(); ++i) z[static_cast<Eigen::Index>(i)] = params[i].to_z(values[i]);
-  const Eigen::MatrixXd j = to_value_units(params, z, jacobian_z(problem, params, z));
-  std::vector<double> out;
-  for (Eigen::Index r = 0; r < j.rows(); ++r) {
-    for (Eigen::Index c = 0; c < j.cols(); ++c) out.push_back(j(r, c));
-  }
-  return out;
+  const Eigen::VectorXd z = z_of(params, values);
+  return row_major(to_value_units(params, z, jacobian_z(problem, params, z)));
 }
+
+std::vector<double> central_difference_jacobian(OutputErrorProblem& problem, const std::vector<BoundedParameter>& params,
+                                                const std::vector<double>& values, double step_z) {
+  const Eigen::VectorXd z = z_of(params, values);
+  return row_major(to_value_units(params, z, central_difference_jacobian_z(problem, params, z, step_z)));
+}
+
+const char* gradient_name(const OutputErrorProblem& problem) { return problem.has_sensitivities() ? "sensitivity" : "central-difference"; }
 
 std::vector<std::string> unidentifiable_parameters(OutputErrorProblem& problem, const std::vector<BoundedParameter>& params,
                                                    const std::vector<double>& values) {
-  Eigen::VectorXd z(static_cast<Eigen::Index>(params.size()));
-  for (std::size_t i = 0; i < params.size(); ++i) z[static_cast<Eigen::Index>(i)] = params[i].to_z(values[i]);
+  const Eigen::VectorXd z = z_of(params, values);
   // In z a column is the output's change per relative change of the parameter: comparable across them.
   Eigen::MatrixXd j = jacobian_z(problem, params, z);
   const double floor = 1e-6 * std::sqrt(static_cast<double>(j.rows()));
@@ -128,6 +153,7 @@ FitResult fit_output_error(OutputErrorProblem& problem, const std::vector<Bounde
   RandomSource rng(settings.seed);
   FitResult result;
   result.params = params;
+  result.gradient = gradient_name(problem);
   Eigen::VectorXd best_z = z0;
   double best_cost = std::numeric_limits<double>::infinity();
   for (int s = 0; s < std::max(1, settings.starts); ++s) {

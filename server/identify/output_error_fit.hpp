@@ -36,12 +36,21 @@ struct FitResult {
   int iterations = 0;        // of the best start
   std::size_t best_start = 0;
   std::vector<StartOutcome> starts;
+  std::string gradient;      // gradient_name() of the problem
 };
 
-// Jacobian of the weighted residuals with respect to the parameters (their own units), by central
-// differences in the optimiser's coordinate; row-major, residual_count() × params.size().
+// Jacobian of the weighted residuals with respect to the parameters (their own units), row-major,
+// residual_count() × params.size(): from the problem's forward sensitivities when it has them, else by
+// central differences in the optimiser's coordinate.
 [[nodiscard]] std::vector<double> residual_jacobian(OutputErrorProblem& problem, const std::vector<BoundedParameter>& params,
                                                     const std::vector<double>& values);
+// The same by central differences always (the fallback, and the check of the sensitivities), with
+// step step_z in the optimiser's coordinate (the fit's: 1e-4, a relative 1e-4 of a positive parameter).
+inline constexpr double kCentralDifferenceStepZ = 1e-4;
+[[nodiscard]] std::vector<double> central_difference_jacobian(OutputErrorProblem& problem, const std::vector<BoundedParameter>& params,
+                                                              const std::vector<double>& values, double step_z = kCentralDifferenceStepZ);
+// "sensitivity" or "central-difference": how the fit differentiates `problem`.
+[[nodiscard]] const char* gradient_name(const OutputErrorProblem& problem);
 
 // The parameters the data does not determine at `values`: those the simulated output does not depend
 // on, and those in a combination it does not depend on (a near-null direction of the normalised

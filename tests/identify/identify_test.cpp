@@ -80,6 +80,10 @@ TEST(Identify, RecoversAPerturbedUnitFromASimulatedCsvAndWritesAServablePreset) 
   EXPECT_GT(report["fit_percent"].get<double>(), 99.0);
   EXPECT_GT(report["validation_fit_percent"].get<double>(), 99.0);
   EXPECT_EQ(report["starts"].size(), 4u);
+  // The Jacobian is the model's forward sensitivities (the AeroShield has them, the preset is RK4).
+  EXPECT_EQ(report["gradient"], "sensitivity");
+  EXPECT_FALSE(report.contains("gradient_note"));
+  EXPECT_GT(report["sensitivity_simulations"].get<int>(), 0);
   EXPECT_EQ(report["correlation"]["matrix"].size(), report["params"].size());
   EXPECT_TRUE(report.contains("iterations") && report.contains("wall_s"));
   // The preset names its base and is taken by the offline tools as any preset.
@@ -102,6 +106,36 @@ TEST(Identify, TheSharedRealRecordReproducesTodaysPresetWithinItsStandardErrors)
     EXPECT_NEAR(p["value"].get<double>(), preset, 0.1 * p["std_error"].get<double>()) << p["name"];
   }
   EXPECT_NEAR(report["fit_percent"].get<double>(), 82.2, 0.1);
+}
+
+// --gradient: central differences on request; sensitivities where the plant cannot carry them is an
+// error naming why, and auto falls back saying why.
+TEST(Identify, GradientChoiceIsReportedAndAnUnavailableOneIsSaid) {
+  TempDir dir;
+  const fs::path input = write_text(dir / "input.csv", aprbs_input(600, 3));
+  const fs::path run = dir / "run.csv";
+  ASSERT_EQ(run_hilbench({"sim", "--plant", "aeroshield", "--input", input.string(), "--dt", "0.01", "--out", run.string()}).exit_code, 0);
+  const std::vector<std::string> base{"--plant", "aeroshield", "--data", run.string(), "--measured", "theta_rad=theta_rad", "--starts", "1"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  const nlohmann::json central = identify(with({"--params", "thrust_a,viscous_c", "--gradient", "central-difference"}));
+  ASSERT_FALSE(central.contains("exit_code")) << central.dump();
+  EXPECT_EQ(central["gradient"], "central-difference");
+  EXPECT_EQ(central["gradient_note"], "--gradient central-difference");
+  EXPECT_EQ(central["sensitivity_simulations"], 0);
+  // A parameter only a jump depends on: auto falls back and says why; --gradient sensitivity refuses.
+  const nlohmann::json fallback = identify(with({"--params", "thrust_a,stopper_restitution"}));
+  ASSERT_FALSE(fallback.contains("exit_code")) << fallback.dump();
+  EXPECT_EQ(fallback["gradient"], "central-difference");
+  EXPECT_NE(fallback["gradient_note"].get<std::string>().find("does not differentiate stopper_restitution"), std::string::npos) << fallback.dump();
+  std::string err;
+  EXPECT_EQ(identify(with({"--params", "thrust_a,stopper_restitution", "--gradient", "sensitivity"}), &err)["exit_code"], 2);
+  EXPECT_NE(err.find("--gradient sensitivity: the model aeroshield does not differentiate stopper_restitution"), std::string::npos) << err;
+  EXPECT_EQ(identify(with({"--params", "thrust_a", "--gradient", "exact"}), &err)["exit_code"], 2);
+  EXPECT_NE(err.find("--gradient exact: expected auto, sensitivity or central-difference"), std::string::npos) << err;
 }
 
 TEST(Identify, MissingColumnsAreNamed) {
