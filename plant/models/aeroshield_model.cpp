@@ -54,6 +54,7 @@ const std::array<ParameterSpec, AeroShieldModel::max_param_count> kParams{{
     {"stopper_capture_rad_s", "rad/s", 0.0, inf, "rebound speed below which the pendulum comes to rest on a stopper"},
     // Structure terms, off unless a plant file names them (docs/identify.md#model-structure-cross-validated-on-the-shared-record).
     {"thrust_exponent", "", 1.0, 3.0, "thrust = thrust_a * w^p; 2 (default) is the propeller's thrust ~ speed^2 with speed ~ voltage", false, 2.0},
+    {"thrust_deadband_v", "V", 0.0, inf, "lagged voltage below which the propeller gives no thrust (the motor's static friction): thrust = a (w - w0)^p (0, default: none)", false, 0.0},
     {"motor_load_q", "1/V", 0.0, inf, "propeller load on the motor: tau dw/dt = U - w - q w^2 (0, default: none)", false, 0.0},
     // The second-order variant only (aeroshield-motor2).
     {"motor_tau2_s", "s", 1e-5, inf, "lead lag in front of the motor: U -> tau2 -> v -> tau -> w (aeroshield-motor2)", true},

@@ -1,7 +1,7 @@
 #pragma once
 // The AeroShield propeller pendulum (seed 003; docs/reference/aeroshield-mcu.md section 6).
 //
-//   θ̈ = a·w^p − b·(sin(θ+e) − sin e) − c·θ̇ − f·tanh(k_c θ̇) − k_s·exp(−(θ̇/θ̇_S)²)·θ̇/θ̇_S
+//   θ̈ = a·max(w − w₀, 0)^p − b·(sin(θ+e) − sin e) − c·θ̇ − f·tanh(k_c θ̇) − k_s·exp(−(θ̇/θ̇_S)²)·θ̇/θ̇_S
 //        − k_a·θ̇²·tanh(k_r θ̇) + d / J
 //   τ ẇ = U − w − q·w²
 //
@@ -9,13 +9,13 @@
 // voltage, U the commanded RMS voltage (0..3.7 V), d an external torque. The identified model is written
 // per unit inertia, so the friction coefficients are accelerations; J only converts external torques.
 //
-// Two structure terms are off by default (docs/identify.md#model-structure-cross-validated-on-the-shared-record):
-// the thrust exponent p (2: thrust ∝ w², a propeller's thrust ∝ speed² with speed ∝ voltage) and the
-// propeller's load on the motor q (0: none). With the propeller's drag torque ∝ speed² the motor's current,
-// and so its resistive drop, grows with speed², and w, the motor's speed in volts of back-EMF, settles at
-// U = w + q w² instead of U: the thrust at a steady voltage grows between U and U² (as a·U^p with 1 < p < 2).
-// A second variant, "aeroshield-motor2", adds a lag in front of the motor (U → τ₂ → v → τ → w; a driver
-// or electrical pole): one more state, so a model of its own rather than a parameter.
+// Three thrust-path structure terms are off by default, each tried by cross-validation on the shared
+// record (docs/identify.md#model-structure-cross-validated-on-the-shared-record): the deadband w₀ (0: none;
+// a small DC motor's static friction, which its current must overcome before the propeller turns), the
+// exponent p (2: a propeller's thrust ∝ speed² with speed ∝ voltage) and the propeller's load on the motor
+// q (0: none; a drag torque ∝ speed² draws a current whose resistive drop makes w, the speed in volts of
+// back-EMF, settle at U = w + q w²). A second variant, "aeroshield-motor2", adds a lag in front of the motor
+// (U → τ₂ → v → τ → w; a driver or electrical pole): one more state, so a model of its own.
 //
 // Stoppers at −50° and 210° are handled as events rather than a stiff spring: CVODE's root finder stops
 // the integration exactly at contact, the velocity is reversed with a restitution coefficient, and a
@@ -44,7 +44,7 @@ namespace hilbench {
 // sensitivities), with the derived ones (sin e, the Stribeck speed) computed once per parameter change.
 template <class T>
 struct AeroShieldCoefficients {
-  T thrust_a, thrust_exponent, gravity_b, gravity_offset_e, sin_e, viscous_c, coulomb_f, coulomb_kc, sticky_ks, stribeck_speed,
+  T thrust_a, thrust_exponent, thrust_deadband, gravity_b, gravity_offset_e, sin_e, viscous_c, coulomb_f, coulomb_kc, sticky_ks, stribeck_speed,
       air_ka, air_kr, motor_tau, motor_load_q, motor_tau2, inertia;
 };
 
@@ -71,6 +71,7 @@ class AeroShieldModel final : public AutoDiffPlant<AeroShieldModel>, public Auto
     stopper_restitution,
     stopper_capture,
     thrust_exponent,
+    thrust_deadband,
     motor_load_q,
     param_count,            // of the first-order model
     motor_tau2 = param_count,  // the second-order variant's lead lag
@@ -123,6 +124,7 @@ class AeroShieldModel final : public AutoDiffPlant<AeroShieldModel>, public Auto
     AeroShieldCoefficients<T> k;
     k.thrust_a = value(thrust_a);
     k.thrust_exponent = value(thrust_exponent);
+    k.thrust_deadband = value(thrust_deadband);
     k.gravity_b = value(gravity_b);
     k.gravity_offset_e = value(gravity_offset_e);
     k.sin_e = sin(k.gravity_offset_e);
@@ -178,17 +180,23 @@ class AeroShieldModel final : public AutoDiffPlant<AeroShieldModel>, public Auto
     if (is_inactive(k.motor_load_q)) return (v - w) / k.motor_tau;
     return (v - w - k.motor_load_q * w * w) / k.motor_tau;
   }
+  // a·(w − w₀)^p above the deadband w₀, 0 below it: the propeller only pushes one way.
   template <class S, class T>
   static S thrust_of(const AeroShieldCoefficients<T>& k, const S& w) {
-    if (!(w > 0.0)) return S(0.0);  // the propeller only pushes one way
-    if (is_exactly(k.thrust_exponent, 2.0)) return S(k.thrust_a * w * w);
+    if (!is_inactive(k.thrust_deadband)) return thrust_above<S>(k, S(w - k.thrust_deadband));
+    return thrust_above<S>(k, w);
+  }
+  template <class S, class T>
+  static S thrust_above(const AeroShieldCoefficients<T>& k, const S& v) {
+    if (!(v > 0.0)) return S(0.0);
+    if (is_exactly(k.thrust_exponent, 2.0)) return S(k.thrust_a * v * v);
     if constexpr (std::is_same_v<T, double>) {
       using std::pow;
-      return k.thrust_a * pow(w, k.thrust_exponent);
+      return k.thrust_a * pow(v, k.thrust_exponent);
     } else {
       using std::exp;
       using std::log;
-      return k.thrust_a * exp(k.thrust_exponent * log(w));
+      return k.thrust_a * exp(k.thrust_exponent * log(v));
     }
   }
   template <class S, class T>

@@ -6,17 +6,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
-#include <numeric>
 #include <numbers>
+#include <numeric>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "core/random_source.hpp"
 #include "identify/output_error_fit.hpp"
 #include "plant/plant_definition.hpp"
 #include "plant/plant_simulator.hpp"
 #include "plant/sensitivity_plant.hpp"
+#include "support/run_process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace hilbench::test {
 namespace {
@@ -200,6 +206,38 @@ TEST(Sensitivity, FurutaJacobianMatchesCentralDifferencesThroughStickAndSlip) {
   OutputErrorProblem problem(plant, {e}, indices(params));
   const auto errors = column_errors(problem, params, 1e-3);
   for (std::size_t j = 0; j < params.size(); ++j) EXPECT_LT(errors[j], kJacobianTolerance) << params[j].name;
+}
+
+// The structure terms of the model-structure study (off by default) are differentiated too, through
+// the same coefficient struct: the deadband, the exponent and the motor's load at values away from their
+// defaults, and the second-order motor's lead lag (aeroshield-motor2). Steps below the stoppers: no events,
+// so the two agree to the central differences' own truncation (measured 8e-10..4e-7).
+TEST(Sensitivity, StructureTermsAreDifferentiatedToo) {
+  Schedule u;
+  RandomSource rng(11);
+  while (u.levels.size() < 1500) {
+    const double level = rng.uniform(0.4, 1.3);
+    for (int k = static_cast<int>(rng.uniform(30, 150)); k > 0; --k) u.levels.push_back(level);
+  }
+  const Values structure{{"thrust_deadband_v", 0.2}, {"thrust_exponent", 2.3}, {"motor_load_q", 0.3}};
+  const IdentExperiment e = experiment("aeroshield", structure, {{"thrust_a", 1.1}}, u, {0.0, 0.0, 0.0}, {0});
+  const PlantDefinition plant = plant_with("aeroshield", structure);
+  const auto params = bounded(plant, {"thrust_a", "gravity_b", "motor_tau_s", "thrust_deadband_v", "thrust_exponent", "motor_load_q"});
+  OutputErrorProblem problem(plant, {e}, indices(params));
+  const auto errors = column_errors(problem, params, kCentralDifferenceStepZ);
+  for (std::size_t j = 0; j < params.size(); ++j) EXPECT_LT(errors[j], 1e-5) << params[j].name;
+
+  TempDir dir;
+  nlohmann::json file = nlohmann::json::parse(std::ifstream(std::filesystem::path(source_dir()) / "fixtures" / "plants" / "aeroshield.json"));
+  file["model"] = "aeroshield-motor2";
+  file["params"]["motor_tau2_s"] = 0.02;
+  std::ofstream(dir / "motor2.json") << file.dump();
+  const PlantDefinition motor2 = load_plant((dir / "motor2.json").string());
+  const IdentExperiment e2 = experiment((dir / "motor2.json").string(), {}, {{"motor_tau2_s", 1.5}}, u, {0.0, 0.0, 0.0, 0.0}, {0});
+  const auto params2 = bounded(motor2, {"thrust_a", "motor_tau_s", "motor_tau2_s"});
+  OutputErrorProblem problem2(motor2, {e2}, indices(params2));
+  const auto errors2 = column_errors(problem2, params2, kCentralDifferenceStepZ);
+  for (std::size_t j = 0; j < params2.size(); ++j) EXPECT_LT(errors2[j], 1e-5) << params2[j].name;
 }
 
 // The sensitivity plant's own states are the value part of its autodiff evaluation: the same operations

@@ -4,6 +4,7 @@
 
 #include <termios.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -96,6 +97,37 @@ TEST(Tap, BytesIdenticalAtBothEndsAndOneRowPerPacket) {
   EXPECT_EQ(rerun.exit_code, 2);
   EXPECT_NE(rerun.err.find("a tap record"), std::string::npos) << rerun.err;
   EXPECT_NE(rerun.err.find("no engine journal"), std::string::npos) << rerun.err;
+}
+
+// Any device protocol: the Furuta's (a float in volts; 24-byte packets carrying two encoder counters)
+// passes the same tap unchanged and is recorded decoded by its own layout (--plant names the device).
+TEST(Tap, AnotherDevicesProtocolPassesAndIsDecodedByItsLayout) {
+  TempDir dir;
+  const std::string device_link = (dir / "device.tty").string(), host_link = (dir / "host.tty").string();
+  const std::string device_record = (dir / "device.csv").string(), tap_record = (dir / "tap.csv").string();
+  ServeProcess device({"--plant", "furuta-seed000", "--link", device_link, "--clock", "lockstep", "--ts", "0.01", "--record", device_record});
+  ServeProcess tap("tap", {"--device", device_link, "--link", host_link, "--plant", "furuta-seed000", "--record", tap_record});
+  {
+    SerialHost host(host_link, 250000);
+    boot(host);
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<float> volts(-2.5f, 2.5f);
+    for (int i = 0; i < 200; ++i) {
+      host.write_float(i < 100 ? 2.0f : volts(rng));  // a push first, so that the arm's counter moves
+      ASSERT_EQ(host.read(24, 10.0).size(), 24u) << "command " << i;
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(tap.stop(), 0) << tap.errors();
+  ASSERT_EQ(device.stop(), 0) << device.errors();
+  const CsvTable dev = read_csv(device_record), rec = read_csv(tap_record);
+  ASSERT_EQ(rec.rows.size(), 201u);
+  EXPECT_EQ(tap.final_stats()["packets"], 201);
+  EXPECT_EQ(column(rec, "rx_hex"), column(dev, "rx_hex"));
+  EXPECT_EQ(column(rec, "tx_hex"), column(dev, "tx_hex"));
+  for (const char* field : {"theta_counts", "alpha_counts", "control"}) EXPECT_EQ(column(rec, field), column(dev, field)) << field;
+  const auto theta = column(rec, "theta_counts");
+  EXPECT_TRUE(std::any_of(theta.begin(), theta.end(), [](const std::string& c) { return c != "0"; })) << "the arm never turned";
 }
 
 TEST(Tap, HostSpeedAndOpenCloseReachTheDevice) {
