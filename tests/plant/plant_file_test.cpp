@@ -49,6 +49,31 @@ TEST(PlantFile, MissingParameterIsNamed) {
   EXPECT_NE(msg.find("plant.json: params.gravity_b: missing key"), std::string::npos) << msg;
 }
 
+// A structure term that is off by default (identify's model-structure study) may be left out: the file
+// is the plant it was before the term existed. Given, it is validated like any parameter; a variant's
+// own parameter (aeroshield-motor2's lead lag) is required as usual.
+TEST(PlantFile, StructureTermsOffByDefaultMayBeOmitted) {
+  TempDir dir;
+  const PlantDefinition def = load_plant("aeroshield");
+  EXPECT_FALSE(preset_json()["params"].contains("thrust_deadband_v"));
+  EXPECT_EQ(def.model->parameters().get("thrust_deadband_v"), 0.0);
+  EXPECT_EQ(def.model->parameters().get("thrust_exponent"), 2.0);
+  EXPECT_EQ(def.model->parameters().get("motor_load_q"), 0.0);
+  auto j = preset_json();
+  j["params"]["thrust_deadband_v"] = 0.25;
+  const PlantDefinition with = load_plant(dir.write("deadband.json", j.dump()).string());
+  EXPECT_EQ(with.model->parameters().get("thrust_deadband_v"), 0.25);
+  j["params"]["thrust_exponent"] = 7.0;
+  EXPECT_NE(load_error(dir, j.dump()).find("params.thrust_exponent: expected in [1, 3]"), std::string::npos) << load_error(dir, j.dump());
+  auto m2 = preset_json();
+  m2["model"] = "aeroshield-motor2";
+  EXPECT_NE(load_error(dir, m2.dump()).find("params.motor_tau2_s: missing key"), std::string::npos) << load_error(dir, m2.dump());
+  m2["params"]["motor_tau2_s"] = 0.01;
+  const PlantDefinition second = load_plant(dir.write("m2.json", m2.dump()).string());
+  EXPECT_EQ(second.model->state_specs().size(), 4u);
+  EXPECT_EQ(def.model->state_specs().size(), 3u);
+}
+
 TEST(PlantFile, MissingModelIsNamed) {
   TempDir dir;
   auto j = preset_json();
