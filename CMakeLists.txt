@@ -13,6 +13,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(HILBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# libFuzzer harnesses (tests/fuzz, one per input surface): clang only, in the sanitizer tree. Every object
+# is compiled with libFuzzer's coverage instrumentation (-fsanitize=fuzzer-no-link) so a harness sees the
+# edges of the real code it drives; only the harnesses link libFuzzer's main (-fsanitize=fuzzer). The tests
+# of the same tree run instrumented too: the CI builds one sanitizer tree, not two.
+option(HILBENCH_FUZZ "Build the libFuzzer harnesses (needs clang and HILBENCH_SANITIZE)" OFF)
 option(HILBENCH_WERROR "Treat warnings as errors" ON)
 # Unity (jumbo) builds: each target's sources are compiled in batches, one compiler run per batch. Most of
 # a file's compile time is spent instantiating and optimising the same nlohmann-json, Boost.Asio and Eigen
@@ -50,6 +55,15 @@ if(HILBENCH_SANITIZE)
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(HILBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HILBENCH_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++): libFuzzer is part of LLVM")
+  endif()
+  if(NOT HILBENCH_SANITIZE)
+    message(FATAL_ERROR "HILBENCH_FUZZ needs HILBENCH_SANITIZE=ON: a fuzzer finds memory errors through ASan")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

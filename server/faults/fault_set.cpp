@@ -76,7 +76,7 @@ ActiveFault FaultSet::validate(const std::string& name, const nlohmann::json& pa
   if (!parameters.is_object()) throw ConfigError("fault " + name + ": expected an object of parameters");
   ActiveFault fault;
   for (const auto& [key, value] : parameters.items()) {
-    const auto it = std::find_if(kind.parameters.begin(), kind.parameters.end(), [&](const auto& p) { return p.key == key; });
+    const auto it = std::find_if(kind.parameters.begin(), kind.parameters.end(), [&wanted = key](const auto& p) { return p.key == wanted; });
     if (it == kind.parameters.end()) {
       const std::string known = join(kind.parameters, [](const auto& p) { return p.key; });
       throw ConfigError("fault " + name + "." + key + ": unknown parameter (" + (known.empty() ? "it takes none" : "known: " + known) + ")");
