@@ -172,21 +172,24 @@ void TextLine::parse(std::string_view line) {
   const std::string& term = layout_.terminator();
   if (line.size() >= term.size() && line.substr(line.size() - term.size()) == term) line.remove_suffix(term.size());
   const std::string& sep = layout_.separator();
+  // Parsed aside and kept only when the whole line parses: a host keeps the last good line's values.
+  std::vector<double> values(values_.size());
   std::size_t pos = 0;
-  for (std::size_t i = 0; i < values_.size(); ++i) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
     const std::string& name = layout_.fields()[i].name;
     if (pos > line.size()) throw std::invalid_argument(layout_.name() + ": line ends before field \"" + name + "\"");
     std::size_t end = sep.empty() ? line.size() : line.find(sep, pos);
-    if (end == std::string_view::npos || i + 1 == values_.size()) end = line.size();
+    if (end == std::string_view::npos || i + 1 == values.size()) end = line.size();
     const std::string text(line.substr(pos, end - pos));
     char* stop = nullptr;
     const double v = std::strtod(text.c_str(), &stop);
     if (text.empty() || stop != text.c_str() + text.size()) {
       throw std::invalid_argument(layout_.name() + ": field \"" + name + "\" is not a number: \"" + text + "\"");
     }
-    values_[i] = v;
+    values[i] = v;
     pos = end + sep.size();
   }
+  values_ = std::move(values);
 }
 
 }  // namespace hilbench

@@ -77,7 +77,7 @@ class TextLine {
   // The bytes the firmware prints: fields joined by the separator, then the terminator.
   [[nodiscard]] std::string encode() const;
   // A host's view: parse one line (with or without its terminator) back into values. Throws
-  // std::invalid_argument naming the field that is missing or not a number.
+  // std::invalid_argument naming the field that is missing or not a number, and then changes nothing.
   void parse(std::string_view line);
 
  private:

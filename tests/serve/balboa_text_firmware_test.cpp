@@ -186,8 +186,12 @@ TEST(BalboaTextLayout, ArduinoFloatPrintingAndLayoutErrors) {
   EXPECT_EQ(line.encode(), "0,-0.031\r\n");
   line.parse("7,1.250\r\n");
   EXPECT_EQ(line.get_number(0), 7.0);
-  EXPECT_THROW(line.parse("7"), std::invalid_argument);
-  EXPECT_THROW(line.parse("7,abc"), std::invalid_argument);
+  EXPECT_THROW(line.parse("8"), std::invalid_argument);
+  EXPECT_THROW(line.parse("9,abc"), std::invalid_argument);
+  // A line that does not parse changes nothing: a listening host keeps the last good line's values
+  // (found by tests/fuzz/fuzz_text_telemetry: the fields before the bad one were overwritten).
+  EXPECT_EQ(line.get_number(0), 7.0);
+  EXPECT_EQ(line.get_number(1), 1.25);
 }
 
 }  // namespace
