@@ -4,6 +4,7 @@
 # host client).
 add_library(hilbench_core STATIC
   json_reader.cpp
+  json_wire.cpp
   text.cpp
   jitter_spec.cpp
   fixtures_path.cpp

@@ -6,6 +6,7 @@
 #include <boost/asio/write.hpp>
 
 #include "core/config_error.hpp"
+#include "core/json_wire.hpp"
 #include "transport/host_port.hpp"
 
 namespace hilbench {
@@ -56,7 +57,7 @@ class ControlServer::Connection : public std::enable_shared_from_this<Connection
 
   void reply(const nlohmann::json& response) {
     const bool idle = outbox_.empty();
-    outbox_.push_back(response.dump() + "\n");
+    outbox_.push_back(wire_json(response) + "\n");
     if (idle) write_next();
   }
 

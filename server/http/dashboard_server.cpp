@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/config_error.hpp"
+#include "core/json_wire.hpp"
 #include "http_session.hpp"
 #include "transport/host_port.hpp"
 #include "websocket_session.hpp"
@@ -103,7 +104,7 @@ void DashboardServer::Core::tick() {
   nlohmann::json frame = hooks.sample();
   frame["type"] = "frame";
   frame["seq"] = frames_sampled++;
-  const auto text = std::make_shared<const std::string>(frame.dump());
+  const auto text = std::make_shared<const std::string>(wire_json(frame));
   // What a frame costs the I/O thread (sampling under the engine's lock, then JSON): the bench quotes it.
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
   sample_us_total += us;

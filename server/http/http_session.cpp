@@ -4,6 +4,7 @@
 
 #include <boost/beast/websocket.hpp>
 
+#include "core/json_wire.hpp"
 #include "web_assets.hpp"
 #include "websocket_session.hpp"
 
@@ -83,7 +84,7 @@ HttpSession::Response HttpSession::route(const Request& request) {
   } else if (path == "/info") {
     // What the page needs before it connects (whether to ask for a token); nothing of the live state.
     nlohmann::json info = core_->info();
-    r = text_response(http::status::ok, version, info.dump() + "\n", "application/json");
+    r = text_response(http::status::ok, version, wire_json(info) + "\n", "application/json");
   } else if (const WebAsset* asset = find_web_asset(path == "/" ? std::string_view(core_->options.home)
                                                     : path == "/index.html" ? "/" : std::string_view(path))) {
     r = text_response(http::status::ok, version, std::string(asset->body), asset->content_type);
