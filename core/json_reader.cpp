@@ -25,6 +25,15 @@ std::string line_column(const std::string& text, std::size_t byte) {
   return std::to_string(line) + ":" + std::to_string(column);
 }
 
+// "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..." -> "syntax error ...",
+// "[json.exception.out_of_range.406] number overflow parsing '1e999'" -> "number overflow parsing '1e999'".
+std::string json_error_reason(const nlohmann::json::exception& e) {
+  std::string what = e.what();
+  if (const auto id_end = what.find("] "); id_end != std::string::npos) what.erase(0, id_end + 2);
+  if (const auto colon = what.find(": "); colon != std::string::npos && what.starts_with("parse error")) what.erase(0, colon + 2);
+  return what;
+}
+
 template <typename Allowed>
 void reject_unknown(const nlohmann::json& object, const Allowed& allowed, const std::string& where) {
   if (!object.is_object()) return;
@@ -48,14 +57,31 @@ std::string key_path(const std::string& where, const std::string& key) {
 nlohmann::json read_json_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path.string() + ": cannot open file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // A directory opens, and reading it throws std::ios_base::failure ("basic_filebuf::underflow ...").
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path.string() + ": is a directory, not a JSON file");
+  std::string text;
+  try {
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::ios_base::failure& e) {
+    throw ConfigError(path.string() + ": cannot read file (" + e.what() + ")");
+  }
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    // "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..." -> keep the reason.
-    if (const auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
-    throw ConfigError(path.string() + ":" + line_column(text, e.byte) + ": invalid JSON: " + what);
+    throw ConfigError(path.string() + ":" + line_column(text, e.byte) + ": invalid JSON: " + json_error_reason(e));
+  } catch (const nlohmann::json::out_of_range& e) {  // a number beyond a double's range
+    throw ConfigError(path.string() + ": invalid JSON: " + json_error_reason(e));
+  }
+}
+
+nlohmann::json parse_json_text(const std::string& text) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ConfigError("malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {
+    throw ConfigError(std::string("malformed JSON: ") + e.what());
   }
 }
 

@@ -23,6 +23,10 @@ namespace hilbench {
 
 // Parses a JSON file; a syntax error names the file, line and column.
 [[nodiscard]] nlohmann::json read_json_file(const std::filesystem::path& path);
+// Parses JSON text that is not a file (a control request line, a dashboard message, a record's header or
+// journal line): ConfigError "malformed JSON at byte N: ..." when it is not JSON, a number beyond a
+// double's range (1e999) included, which nlohmann reports as out_of_range rather than as a parse error.
+[[nodiscard]] nlohmann::json parse_json_text(const std::string& text);
 
 // "a number", "an object", ... for "expected X, got Y" messages.
 [[nodiscard]] std::string json_type_name(const nlohmann::json& value);

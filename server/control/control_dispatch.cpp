@@ -1,6 +1,7 @@
 #include "control_dispatch.hpp"
 
 #include "core/config_error.hpp"
+#include "core/json_reader.hpp"
 
 namespace hilbench {
 
@@ -20,10 +21,10 @@ nlohmann::json ControlDispatcher::respond(const std::string& line) {
   ++requests_;
   nlohmann::json request;
   try {
-    request = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
+    request = parse_json_text(line);
+  } catch (const ConfigError& e) {
     ++errors_;
-    return {{"ok", false}, {"error", "malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what()}};
+    return {{"ok", false}, {"error", e.what()}};
   }
   return dispatch(std::move(request));
 }

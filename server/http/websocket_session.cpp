@@ -1,5 +1,9 @@
 #include "websocket_session.hpp"
 
+#include "core/config_error.hpp"
+#include "core/json_reader.hpp"
+#include "core/json_wire.hpp"
+
 namespace hilbench {
 
 namespace beast = boost::beast;
@@ -73,10 +77,10 @@ void WebSocketSession::read_next() {
 void WebSocketSession::on_message(const std::string& text) {
   nlohmann::json request;
   try {
-    request = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+    request = parse_json_text(text);
+  } catch (const ConfigError& e) {
     ++core_->bad_messages;
-    send({{"type", "error"}, {"error", "malformed JSON at byte " + std::to_string(e.byte) + ": " + e.what()}});
+    send({{"type", "error"}, {"error", e.what()}});
     return;
   }
   if (!request.is_object()) {
@@ -90,7 +94,9 @@ void WebSocketSession::on_message(const std::string& text) {
     reply["id"] = *id;
     request.erase("id");
   }
-  if (request.value("cmd", "") == "hello") {
+  // Compared as JSON: value("cmd", "") would throw on a "cmd" that is not a string (the dispatcher names
+  // that error), and the exception would end the server.
+  if (const auto cmd = request.find("cmd"); cmd != request.end() && *cmd == "hello") {
     const auto token = request.find("token");
     const bool ok = !core_->token_required() ||
                     (token != request.end() && token->is_string() && core_->token_opens(token->get<std::string>()));
@@ -117,7 +123,7 @@ void WebSocketSession::on_message(const std::string& text) {
 }
 
 void WebSocketSession::send(const nlohmann::json& message) {
-  enqueue(std::make_shared<const std::string>(message.dump()), false);
+  enqueue(std::make_shared<const std::string>(wire_json(message)), false);
 }
 
 bool WebSocketSession::send_frame(const std::shared_ptr<const std::string>& frame) {

@@ -93,8 +93,8 @@ RecordFile read_record_file(const std::filesystem::path& file) {
     if (is_header && line != 1) throw ConfigError(where + ": a second record header (two records concatenated?)");
     nlohmann::json j;
     try {
-      j = nlohmann::json::parse(text.substr(is_header ? header_prefix.size() : input_prefix.size()));
-    } catch (const nlohmann::json::parse_error& e) {
+      j = parse_json_text(text.substr(is_header ? header_prefix.size() : input_prefix.size()));
+    } catch (const ConfigError& e) {
       throw ConfigError(where + ": the " + (is_header ? "header" : "journal line") + " is not JSON: " + e.what());
     }
     if (is_header) {

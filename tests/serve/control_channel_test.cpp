@@ -111,6 +111,11 @@ TEST_F(ControlTest, ResetRebootsLikeReopeningThePort) {
 TEST_F(ControlTest, BadRequestsGetTheirSpecificErrorAndServingGoesOn) {
   const std::vector<std::pair<std::string, std::string>> cases{
       {"not json", "malformed JSON at byte"},
+      // Bytes that are not UTF-8, quoted in the parse error: the reply used to throw while being written,
+      // which ended the server (found by tests/fuzz/fuzz_control).
+      {"{\"cmd\":\xe1\xdd\"x\"}", "malformed JSON at byte"},
+      // A number beyond a double's range: nlohmann's out_of_range escaped the dispatcher and ended the server.
+      {R"({"cmd":"tap","dtheta":1e999})", "malformed JSON: [json.exception.out_of_range.406] number overflow parsing '1e999'"},
       {"[1,2]", "expected a JSON object per line"},
       {R"({"cmd":"fly"})", "unknown cmd 'fly'"},
       {R"({"nocmd":1})", "missing key 'cmd'"},
