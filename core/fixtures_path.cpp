@@ -45,6 +45,8 @@ std::vector<std::string> preset_names(const std::string& folder) {
 }
 
 FixtureFile locate_fixture(const std::string& kind, const std::string& folder, const std::string& name_or_path) {
+  // The OS sees a name only up to a NUL byte (a JSON string may hold one): "x\0y" would open "x".
+  if (name_or_path.find('\0') != std::string::npos) throw ConfigError(kind + " name with a NUL byte: a file name cannot hold one");
   const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
                                (name_or_path.size() > 5 && name_or_path.ends_with(".json"));
   if (looks_like_path) {

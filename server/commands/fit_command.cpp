@@ -34,6 +34,7 @@ int run_fit(const cli::ParsedOptions& options) {
   }
   const CsvTable table = read_csv(record);
   const std::vector<double> measured = table.numeric_column(measured_name);
+  if (measured.empty()) throw ConfigError(record.string() + ": no data rows after the header (a fit needs samples)");
   const auto inputs = read_input_sequence(record, *plant.model);
 
   PlantSimulator sim(std::move(plant.model), plant.integrator);

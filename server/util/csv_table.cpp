@@ -68,7 +68,15 @@ CsvTable parse_csv(const std::string& text, const std::string& source) {
 CsvTable read_csv(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path.string() + ": cannot open file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // A directory opens, and reading it throws std::ios_base::failure ("basic_filebuf::underflow ...").
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path.string() + ": is a directory, not a CSV file");
+  std::string text;
+  try {
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::ios_base::failure& e) {
+    throw ConfigError(path.string() + ": cannot read file (" + e.what() + ")");
+  }
   return parse_csv(text, path.string());
 }
 

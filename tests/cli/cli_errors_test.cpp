@@ -22,6 +22,27 @@ TEST(CliErrors, UnknownPlant) { expect_usage_error({"sim", "--plant", "segway", 
 TEST(CliErrors, MissingFile) {
   expect_usage_error({"sim", "--input", "/nonexistent/in.csv"}, "/nonexistent/in.csv: cannot open file");
 }
+// A directory where a file belongs opens, and reading it used to escape as "error: basic_filebuf::underflow
+// error reading the file" (exit 1, no file named; found by tests/fuzz/fuzz_control through a plant name).
+TEST(CliErrors, DirectoryInsteadOfAFile) {
+  TempDir dir;
+  expect_usage_error({"sim", "--input", dir.path().string()}, dir.path().string() + ": is a directory, not a CSV file");
+  expect_usage_error({"sim", "--plant", dir.path().string() + "/", "--input", "x.csv"}, ": is a directory, not a JSON file");
+}
+// A number beyond a double's range is an out_of_range error in nlohmann, not a parse error: it used to
+// escape the JSON reader as "error: [json.exception.out_of_range.406] ..." (found by tests/fuzz).
+TEST(CliErrors, NumberBeyondADoubleInAJsonFile) {
+  TempDir dir;
+  const auto plant = dir.write("big.json", R"({"model": "aeroshield", "params": {"thrust_a": 1e999}})");
+  expect_usage_error({"sim", "--plant", plant.string(), "--input", "x.csv"}, "big.json: invalid JSON: number overflow parsing '1e999'");
+}
+// A record with a header and no rows: the fit's metric used to refuse it as "error: nrmse_fit_percent: size
+// mismatch" (exit 1; found by tests/fuzz/fuzz_sim_fit_csv).
+TEST(CliErrors, FitOfARecordWithoutRows) {
+  TempDir dir;
+  const auto record = dir.write("empty.csv", "u_vrms,y_rad\n");
+  expect_usage_error({"fit", "--record", record.string()}, "empty.csv: no data rows after the header");
+}
 TEST(CliErrors, MissingRequiredOption) { expect_usage_error({"sim"}, "missing required option --input"); }
 TEST(CliErrors, BadNumber) { expect_usage_error({"sim", "--input", "x.csv", "--dt", "fast"}, "--dt: expected a number"); }
 TEST(CliErrors, OptionWithoutValue) { expect_usage_error({"sim", "--input"}, "option --input needs a value"); }

@@ -34,6 +34,19 @@ TEST(PlantFile, ShippedPresetLoads) {
   EXPECT_EQ(def.device, "aeroshield");
 }
 
+// A name is a C string to the OS: "aeroshield.json\0x" (a JSON string may hold \u0000) used to open
+// fixtures/plants/aeroshield.json, and an all-NUL name the plants directory itself (found by fuzz_control).
+TEST(PlantFile, NameWithANulByteIsRefused) {
+  for (const std::string name : {std::string("aeroshield.json\0x", 17), std::string(4, '\0'), std::string("/tmp\0/x.json", 12)}) {
+    try {
+      (void)load_plant(name);
+      ADD_FAILURE() << "loaded a plant named with a NUL byte";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), "plant name with a NUL byte: a file name cannot hold one");
+    }
+  }
+}
+
 TEST(PlantFile, SyntaxErrorNamesFileLineAndColumn) {
   TempDir dir;
   const std::string msg = load_error(dir, "{\n  \"model\": \"aeroshield\",\n  \"params\": {,}\n}\n");
