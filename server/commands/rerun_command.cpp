@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
+#include "core/json_wire.hpp"
 #include "core/text.hpp"
 #include "rerun/record_rerun.hpp"
 
@@ -48,7 +49,7 @@ int run_rerun(const cli::ParsedOptions& options) {
   const RerunReport report = rerun_record(record, o);
   if (!report.warning.empty()) std::cerr << "hilbench rerun: " << report.warning << std::endl;
   const std::string clock = record.header.options.lockstep_ts_s > 0 ? "lockstep" : "real-clock";
-  if (options.has("json")) std::cout << report.to_json().dump() << std::endl;
+  if (options.has("json")) std::cout << wire_json(report.to_json()) << std::endl;  // a difference quotes the record's bytes
   if (report.identical()) {
     std::printf("rerun %s: %zu packets %s (%s record of plant %s, seed %llu, %zu inputs replayed in %.3f s)\n", file.c_str(),
                 report.packets_compared, report.within_tolerance > 0 ? "within tolerance" : "identical", clock.c_str(),

@@ -99,8 +99,10 @@ RecordFile read_record_file(const std::filesystem::path& file) {
     }
     if (is_header) {
       // A tap record saw a real device's wire, not an emulated MCU's inputs: there is nothing to replay.
-      if (j.is_object() && j.value("source", "") == "tap") {
-        throw ConfigError(where + ": a tap record (hilbench tap, from the real device " + j.value("device_tty", std::string("?")) +
+      // Compared as JSON: value("source", "") throws on a source that is not a string.
+      if (j.is_object() && j.contains("source") && j.at("source") == "tap") {
+        const auto tty = j.find("device_tty");
+        throw ConfigError(where + ": a tap record (hilbench tap, from the real device " + (tty != j.end() && tty->is_string() ? tty->get<std::string>() : "?") +
                           "): it has no engine journal, so it cannot be rerun; fit a twin to it with hilbench identify --data " + file.string());
       }
       r.header = parse_record_header(j, where + ": header");
@@ -109,6 +111,11 @@ RecordFile read_record_file(const std::filesystem::path& file) {
     }
   }
   if (r.journal.empty()) throw ConfigError(name + ": no journal ('" + input_prefix + "' lines): nothing to rerun");
+  // The telemetry bytes a rerun compares field by field.
+  const std::size_t tx_hex = r.table.column("tx_hex");
+  for (std::size_t k = 0; k < r.table.rows.size(); ++k) {
+    (void)parse_hex(r.table.rows[k][tx_hex], name + ":" + std::to_string(r.table.line_numbers[k]) + ": column 'tx_hex'");
+  }
   return r;
 }
 

@@ -84,11 +84,10 @@ class Comparison {
     for (const auto& [name, tol] : options.field_tolerance) (void)t.column(name);  // a misspelt column is refused
   }
 
-  // One row against the rerun's packet of the same index.
-  void row(std::size_t r, const std::vector<std::string>& rerun) {
+  // One row (its packet index already read) against the rerun's packet of the same index.
+  void row(std::size_t r, std::uint64_t packet, const std::vector<std::string>& rerun) {
     const std::vector<std::string>& cells = record_.table.rows[r];
     const std::size_t line = record_.table.line_numbers[r];
-    const std::uint64_t packet = std::stoull(cells.front());
     bool differs = false;
     const auto differ = [&](std::string field, std::string recorded, std::string got) {
       differs = true;
@@ -139,7 +138,7 @@ class Comparison {
       return;
     }
     std::vector<std::uint8_t> a(n), b(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {  // hex digits: read_record_file checked the record's
       a[i] = static_cast<std::uint8_t>(std::stoul(recorded.substr(2 * i, 2), nullptr, 16));
       b[i] = static_cast<std::uint8_t>(std::stoul(rerun.substr(2 * i, 2), nullptr, 16));
     }
@@ -259,7 +258,7 @@ RerunReport rerun_record(const RecordFile& record, const RerunOptions& options) 
   for (std::size_t r = 0; r < record.table.rows.size(); ++r) {
     const auto& cells = record.table.rows[r];
     const auto index = parse_finite_double(cells.front());
-    if (!index || *index < 0 || *index != std::floor(*index)) {
+    if (!index || *index < 0 || *index != std::floor(*index) || *index >= 0x1p64) {  // 0x1p64: no uint64 holds it
       throw ConfigError(record.file.string() + ":" + std::to_string(record.table.line_numbers[r]) + ": column 'packet': '" + cells.front() +
                         "' is not a packet index");
     }
@@ -271,7 +270,7 @@ RerunReport rerun_record(const RecordFile& record, const RerunOptions& options) 
       compare.missing(packet, record.table.line_numbers[r], true);
       continue;
     }
-    compare.row(r, format.cells(*it->second, true));
+    compare.row(r, packet, format.cells(*it->second, true));
   }
   // A packet the rerun sent inside the record's span that has no row (one deleted, or never sent).
   for (const auto& [index, packet] : sent) {

@@ -13,6 +13,7 @@
 #include "rerun/record_rerun.hpp"
 #include "serve/serve_session.hpp"
 #include "support/device_files.hpp"
+#include "support/run_process.hpp"
 #include "support/temp_dir.hpp"
 #include "transport/memory_transport.hpp"
 
@@ -245,6 +246,41 @@ TEST(Rerun, ADamagedJournalLineIsNamedByItsLine) {
     const std::string what = e.what();
     EXPECT_NE(what.find("bad.csv:" + std::to_string(line) + ": in.kind: unknown input 'teleport'"), std::string::npos) << what;
   }
+}
+
+// Found by tests/fuzz/fuzz_rerun_record: a row's tx_hex that is not hex escaped the comparison as
+// "error: stoul", and a header "source" that is not a string as nlohmann's type_error.
+TEST(Rerun, ADamagedRowOrHeaderValueIsAConfigErrorNamingIt) {
+  TempDir dir;
+  record_run(dir / "rec.csv", "aeroshield", 10);
+  const std::string text = read_text(dir / "rec.csv");
+  try {
+    (void)rerun_file(dir.write("hex.csv", edit_cell(text, 3, "tx_hex", [](const std::string& s) { return "zz" + s.substr(2); })));
+    FAIL() << "a tx_hex cell that is not hex was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(": column 'tx_hex': 'z' is not a hex digit"), std::string::npos) << e.what();
+  }
+  const std::size_t first_newline = text.find('\n');
+  nlohmann::json header = nlohmann::json::parse(text.substr(std::strlen(PacketRecorder::kHeaderPrefix), first_newline - std::strlen(PacketRecorder::kHeaderPrefix)));
+  header["source"] = 7;
+  const auto odd = dir.write("source.csv", PacketRecorder::kHeaderPrefix + header.dump() + text.substr(first_newline));
+  try {
+    (void)read_record_file(odd);  // a ConfigError, or read as not a tap record; nothing else may escape
+  } catch (const ConfigError&) {
+  }
+}
+
+// A difference quotes the record's cell, whatever its bytes: `rerun --json` threw while printing a cell
+// that is not UTF-8 ("error: [json.exception.type_error.316]", no report; found by fuzz_rerun_record).
+TEST(Rerun, JsonReportOfACellThatIsNotUtf8IsPrinted) {
+  TempDir dir;
+  record_run(dir / "rec.csv", "aeroshield", 10);
+  const auto file = dir.write("bytes.csv", edit_cell(read_text(dir / "rec.csv"), 3, "theta_true_rad", [](const std::string&) { return "\xff\xfe"; }));
+  const ProcessResult r = run_hilbench({"rerun", file.string(), "--json"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const std::string first_line = r.out.substr(0, r.out.find('\n'));
+  ASSERT_TRUE(nlohmann::json::accept(first_line)) << r.out << r.err;
+  EXPECT_EQ(nlohmann::json::parse(first_line)["first_difference"]["field"], "theta_true_rad") << first_line;
 }
 
 TEST(Recorder, AFullDiskEndsTheRecordAndServingGoesOn) {
