@@ -111,6 +111,11 @@ if(HILBENCH_BENCHMARKS)
   target_link_libraries(bench_lockstep PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support)
 endif()
 
+# libFuzzer harnesses, one per input surface (HILBENCH_FUZZ: clang, the sanitizer tree).
+if(HILBENCH_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # Unmodified AVR firmware in simavr (only when simavr and the AVR toolchain are installed).
 add_subdirectory(firmware)
 
