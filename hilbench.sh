@@ -2,15 +2,25 @@
 # The two Quick-start commands (README):
 #   ./hilbench.sh demo   the main job: build if needed, then run it
 #   ./hilbench.sh test   build if needed, then run the whole test suite (also under ASan+UBSan)
-# and ./hilbench.sh build, which only builds. Each installs missing Debian packages first (idempotent:
-# no apt call when everything is present; as root directly, otherwise through sudo).
+# and ./hilbench.sh build, which only builds, and ./hilbench.sh fuzz [SECONDS [HARNESS...]], which runs the
+# libFuzzer harnesses (tests/fuzz) for SECONDS each (default 60) and prints a table. Each installs missing
+# Debian packages first (idempotent: no apt call when everything is present; as root directly, otherwise
+# through sudo).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cd "$here"
 
 build_packages=(cmake make g++ lld pkg-config libeigen3-dev libboost-dev libsundials-dev nlohmann-json3-dev libgtest-dev)
-test_packages=(python3 python3-serial python3-matplotlib python3-venv python3-setuptools python3-wheel dpkg-dev socat octave octave-instrument-control gnuplot-nox libsimavr-dev gcc-avr avr-libc arduino-core-avr gdb-avr gtkwave xvfb chromium)
+# clang, its compiler-rt (libclang_rt.fuzzer, ASan, UBSan) and its OpenMP runtime (SUNDIALS' CMake package
+# asks for OpenMP, which under clang is libomp) build the sanitizer tree. GTKWave and Xvfb are not
+# installed: only tests/firmware/gtkwave_screenshot.sh (a docs script, no test) uses them.
+fuzz_packages=(clang libclang-rt-14-dev libomp-14-dev)
+test_packages=(python3 python3-serial python3-matplotlib python3-venv python3-setuptools python3-wheel dpkg-dev socat octave octave-instrument-control gnuplot-nox libsimavr-dev gcc-avr avr-libc arduino-core-avr gdb-avr chromium "${fuzz_packages[@]}")
 demo_packages=(python3 python3-serial python3-matplotlib)
+# The sanitizer tree (the test job's second pass, and the fuzzers): clang, ASan+UBSan, libFuzzer's coverage
+# on every object and the harnesses built (HILBENCH_FUZZ); the normal tree stays GCC.
+sanitizer_tree=build-asan
+sanitizer_options=(-DHILBENCH_SANITIZE=ON -DHILBENCH_BENCHMARKS=OFF -DCMAKE_CXX_COMPILER=clang++ -DHILBENCH_FUZZ=ON)
 jobs="$(nproc 2>/dev/null || echo 2)"
 
 as_root() {
@@ -44,12 +54,32 @@ timed() {
   echo "hilbench.sh: $phase took $((SECONDS - start)) s" >&2
 }
 
-# configure DIR [cmake options...]: once per build tree.
+# configure DIR [-DKEY=VALUE...]: once per build tree; again when its cache holds another value for one of
+# the options (a tree made before the sanitizer tree was clang's): with another compiler from a fresh
+# cache, since the compiler cannot change in an existing one (other cached settings are then lost).
 configure() {
   local dir="$1"
   shift
   if [ ! -f "$dir/CMakeCache.txt" ]; then
     cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON "$@" >/dev/null
+    return
+  fi
+  local option key value cached compiler_changed=0 changed=0
+  for option in "$@"; do
+    key="${option#-D}" value="${option#*=}"
+    key="${key%%=*}"
+    cached="$(sed -n "s/^$key:[A-Z]*=//p" "$dir/CMakeCache.txt")"
+    if [ "$key" = CMAKE_CXX_COMPILER ]; then
+      [ "$(readlink -f "$(command -v "$value" || echo "$value")")" = "$(readlink -f "$cached")" ] || compiler_changed=1
+    elif [ "$cached" != "$value" ]; then
+      changed=1
+    fi
+  done
+  if [ "$compiler_changed" -eq 1 ]; then
+    echo "hilbench.sh: $dir was configured with another compiler; configuring it afresh ($*)" >&2
+    cmake --fresh -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON "$@" >/dev/null
+  elif [ "$changed" -eq 1 ]; then
+    cmake -S . -B "$dir" "$@" >/dev/null
   fi
 }
 
@@ -130,12 +160,49 @@ case "${1:-}" in
     timed "npm check" ensure_npm
     timed "normal build" configure_and_build build
     timed "normal tests" ctest --test-dir build --output-on-failure -j "$jobs" --timeout 600
-    timed "sanitizer build" configure_and_build build-asan -DHILBENCH_SANITIZE=ON -DHILBENCH_BENCHMARKS=OFF
+    # The sanitizer tree is clang's, with the fuzz harnesses: their CTest entries (Fuzz.*, label cpp) replay
+    # the checked-in corpus and fuzz a few seconds each in this pass.
+    timed "sanitizer build" configure_and_build "$sanitizer_tree" "${sanitizer_options[@]}"
     timed "sanitizer tests" env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 900 -L 'cpp|firmware' -LE octave
+      ctest --test-dir "$sanitizer_tree" --output-on-failure -j "$jobs" --timeout 900 -L 'cpp|firmware' -LE octave
+    ;;
+  fuzz)
+    # Every harness (or those named) SECONDS each, one after another, on the corpus it has grown so far
+    # (build-asan/fuzz/NAME/corpus, seeded from tests/fuzz/corpus/NAME); findings are saved under
+    # build-asan/fuzz/NAME/findings/ and named in the table. Exit 1 on any crash, timeout or leak.
+    seconds="${2:-60}"
+    case "$seconds" in '' | *[!0-9]*) echo "usage: ./hilbench.sh fuzz [SECONDS [HARNESS...]]" >&2; exit 2 ;; esac
+    shift $(( $# < 2 ? $# : 2 ))
+    ensure_packages "${build_packages[@]}" "${fuzz_packages[@]}"
+    configure "$sanitizer_tree" "${sanitizer_options[@]}"
+    timed "fuzz build" cmake --build "$sanitizer_tree" -j "$jobs" --target hilbench_fuzzers >/dev/null
+    list="$sanitizer_tree/tests/fuzz/harnesses.txt"
+    results=()
+    failed=0
+    while read -r name exe corpus dict; do
+      if [ $# -gt 0 ] && [[ " $* " != *" $name "* ]]; then continue; fi
+      echo "hilbench.sh: fuzzing $name for $seconds s" >&2
+      out="$(tests/fuzz/run_harness.sh "$exe" "$corpus" "$dict" "$sanitizer_tree/fuzz/$name" "$seconds")" || failed=1
+      results+=("${out%%$'\n'*}")
+      [[ "$out" == *$'\n'* ]] && echo "${out#*$'\n'}" >&2  # a finding's report
+    done <"$list"
+    [ ${#results[@]} -gt 0 ] || { echo "hilbench.sh: no harness named $* (see $list)" >&2; exit 2; }
+    field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<"$2"; }
+    echo
+    echo "libFuzzer, $seconds s per harness, seed ${HILBENCH_FUZZ_SEED:-1}, $(date -u +%Y-%m-%d) ($(nproc) cores):"
+    printf '%-20s %12s %9s %9s %8s %9s %6s\n' harness executions exec/s "cov (ft)" crashes timeouts leaks
+    for line in "${results[@]}"; do
+      read -r _ name _ <<<"$line"
+      printf '%-20s %12s %9s %9s %8s %9s %6s\n' "$name" "$(field execs "$line")" "$(field exec_per_s "$line")" \
+        "$(field ft "$line")" "$(field crashes "$line")" "$(field timeouts "$line")" "$(field leaks "$line")"
+    done
+    for line in "${results[@]}"; do
+      for f in $(grep -o 'finding=[^ ]*' <<<"$line" | cut -d= -f2); do echo "finding: $f (log: $(dirname "$(dirname "$f")")/log)"; done
+    done
+    exit "$failed"
     ;;
   *)
-    echo "usage: ./hilbench.sh demo|test|build" >&2
+    echo "usage: ./hilbench.sh demo|test|build|fuzz [SECONDS [HARNESS...]]" >&2
     exit 2
     ;;
 esac

@@ -2,7 +2,7 @@
 # Makes docs/gtkwave.png: the AeroShield MCU sketch under `hilbench firmware --vcd` (lockstep, a host
 # sending 60 % for 0.8 s then 0 %), the trace opened in a real GTKWave under Xvfb and grabbed by its own
 # File > Grab To File. Usage: tests/firmware/gtkwave_screenshot.sh BUILD_DIR OUT.png
-# Needs Debian gtkwave, xvfb, python3-serial (the test packages).
+# Needs Debian gtkwave and xvfb (not among the test packages: apt-get install gtkwave xvfb) and python3-serial.
 set -euo pipefail
 build=$(realpath "$1")
 out=$(realpath "$2")
