@@ -37,7 +37,7 @@ TEST(PlantFile, ShippedPresetLoads) {
 // A name is a C string to the OS: "aeroshield.json\0x" (a JSON string may hold \u0000) used to open
 // fixtures/plants/aeroshield.json, and an all-NUL name the plants directory itself (found by fuzz_control).
 TEST(PlantFile, NameWithANulByteIsRefused) {
-  for (const std::string name : {std::string("aeroshield.json\0x", 17), std::string(4, '\0'), std::string("/tmp\0/x.json", 12)}) {
+  for (const std::string& name : {std::string("aeroshield.json\0x", 17), std::string(4, '\0'), std::string("/tmp\0/x.json", 12)}) {
     try {
       (void)load_plant(name);
       ADD_FAILURE() << "loaded a plant named with a NUL byte";
