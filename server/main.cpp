@@ -1,5 +1,6 @@
 // hilbench: one executable, subcommands registered by the files in server/commands/.
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -27,6 +28,10 @@ void print_usage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f, RLIMIT_FSIZE) reached by a write would kill the process with SIGXFSZ:
+  // a server recording to a limited disk would vanish mid-session. Ignored, the write fails with EFBIG
+  // instead and the writer says so and goes on (--record: docs/reliability.md#faults-survived).
+  std::signal(SIGXFSZ, SIG_IGN);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_usage(std::cout);
