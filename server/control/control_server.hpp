@@ -18,6 +18,8 @@ namespace hilbench {
 class ControlServer {
  public:
   static constexpr std::size_t kMaxLine = 64 * 1024;
+  // Replies a client has not read yet, per connection, beyond which its further requests wait in TCP.
+  static constexpr std::size_t kMaxQueuedReplyBytes = 1024 * 1024;
 
   // Binding anything but loopback without a token is refused (ConfigError). `dispatcher` outlives this.
   ControlServer(boost::asio::io_context& io, const std::string& host_port, ControlDispatcher& dispatcher);

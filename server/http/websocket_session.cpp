@@ -117,7 +117,9 @@ void WebSocketSession::on_message(const std::string& text) {
 }
 
 void WebSocketSession::send(const nlohmann::json& message) {
-  enqueue(std::make_shared<const std::string>(message.dump()), false);
+  // As the control channel's replies: bytes quoted from the page's message that are not UTF-8 are
+  // replaced, never a failed dump.
+  enqueue(std::make_shared<const std::string>(message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)), false);
 }
 
 bool WebSocketSession::send_frame(const std::shared_ptr<const std::string>& frame) {
