@@ -2,6 +2,8 @@
 // State shared by the dashboard's acceptor, its HTTP and WebSocket sessions (internal to server/http).
 // Sessions hold it by shared_ptr, so a handler that runs after the server is gone finds `stopped`
 // instead of a dangling server.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <set>
@@ -25,6 +27,10 @@ struct DashboardServer::Core : std::enable_shared_from_this<DashboardServer::Cor
   void forget(const WebSocketSession* page);
   void tick();
   [[nodiscard]] nlohmann::json info();
+  // Frames in a row a page may refuse (its queue full) before it counts as stalled and is dropped.
+  [[nodiscard]] std::uint64_t stalled_after_frames() const {
+    return static_cast<std::uint64_t>(std::max(1.0, std::ceil(options.rate_hz * DashboardServer::kStalledPageS)));
+  }
   [[nodiscard]] bool token_required() const { return !options.token.empty() || !options.teacher_token.empty(); }
   [[nodiscard]] bool token_opens(const std::string& t) const {
     return (!options.token.empty() && t == options.token) || (!options.teacher_token.empty() && t == options.teacher_token);
@@ -43,6 +49,7 @@ struct DashboardServer::Core : std::enable_shared_from_this<DashboardServer::Cor
   std::chrono::steady_clock::time_point next_tick{};
   std::uint64_t frames_sampled = 0, frames_sent = 0, frames_dropped = 0, http_requests = 0, bad_messages = 0;
   std::uint64_t pages_total = 0;
+  std::uint64_t pages_dropped_stalled = 0;  // pages let go for taking no frame for kStalledPageS
   double sample_us_total = 0, sample_us_max = 0;
 };
 

@@ -51,7 +51,8 @@ std::string DashboardServer::endpoint() const {
 nlohmann::json DashboardServer::stats() const {
   return {{"frames_sampled", core_->frames_sampled}, {"frames_sent", core_->frames_sent},
           {"frames_dropped", core_->frames_dropped}, {"pages_connected", core_->pages.size()},
-          {"pages_total", core_->pages_total},       {"http_requests", core_->http_requests},
+          {"pages_total", core_->pages_total},       {"pages_dropped_stalled", core_->pages_dropped_stalled},
+          {"http_requests", core_->http_requests},
           {"bad_messages", core_->bad_messages},     {"rate_hz", core_->options.rate_hz},
           {"frame_cost_us_mean", core_->frames_sampled ? core_->sample_us_total / static_cast<double>(core_->frames_sampled) : 0.0},
           {"frame_cost_us_max", core_->sample_us_max}};

@@ -34,6 +34,9 @@ class DashboardServer {
  public:
   static constexpr std::size_t kMaxMessage = 64 * 1024;  // request bodies and WebSocket messages
   static constexpr std::size_t kMaxQueuedFrames = 4;     // per page; beyond that frames are dropped
+  // A page whose socket has taken no frame for this long (every frame refused, its queue full) is
+  // disconnected and counted (pages_dropped_stalled): nothing is held for a page that stopped reading.
+  static constexpr double kStalledPageS = 5.0;
 
   // ConfigError on a bad address, a failed bind, a non-loopback address without a token, or a rate
   // outside 1..1000 Hz.
@@ -44,7 +47,8 @@ class DashboardServer {
   void stop();
 
   [[nodiscard]] std::string endpoint() const;  // "127.0.0.1:PORT" as bound
-  // Counters: frames sampled, sent, dropped (slow page), pages connected, HTTP requests, bad messages.
+  // Counters: frames sampled, sent, dropped (slow page), pages connected, pages dropped as stalled, HTTP
+  // requests, bad messages.
   [[nodiscard]] nlohmann::json stats() const;
 
   struct Core;

@@ -124,7 +124,16 @@ void WebSocketSession::send(const nlohmann::json& message) {
 
 bool WebSocketSession::send_frame(const std::shared_ptr<const std::string>& frame) {
   if (closed_) return false;
-  if (frames_queued_ >= DashboardServer::kMaxQueuedFrames) return false;
+  if (frames_queued_ >= DashboardServer::kMaxQueuedFrames) {
+    // Its socket has taken nothing for kStalledPageS: a page that stopped reading (a frozen tab, a peer
+    // gone without a word). It is let go rather than held on to; a live page reconnects by itself.
+    if (++frames_refused_in_row_ >= core_->stalled_after_frames()) {
+      ++core_->pages_dropped_stalled;
+      fail();
+    }
+    return false;
+  }
+  frames_refused_in_row_ = 0;
   enqueue(frame, true);
   return true;
 }

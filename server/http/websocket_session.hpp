@@ -1,6 +1,6 @@
 #pragma once
 // One dashboard page's WebSocket: state frames out (dropped, never queued without bound, when the page
-// falls behind), actions in. Messages are JSON text; a bad one gets an error message back and the
+// falls behind; the page itself dropped when it takes none for DashboardServer::kStalledPageS), actions in. Messages are JSON text; a bad one gets an error message back and the
 // connection keeps serving.
 #include <deque>
 #include <memory>
@@ -43,6 +43,7 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
   };
   std::deque<Outgoing> outbox_;
   std::size_t frames_queued_ = 0;
+  std::uint64_t frames_refused_in_row_ = 0;  // frames refused since this page last took one
   bool writing_ = false;
   bool authenticated_ = false;
   bool closed_ = false;
