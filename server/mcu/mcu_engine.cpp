@@ -112,6 +112,9 @@ void McuEngine::power_on_now(BenchNs t) {
 
 void McuEngine::host_opened(BenchNs t) {
   journal(EngineInput::Kind::host_opened, t);
+  // A new host: the last one's bytes still on the modelled wire are not its own (the transport drops
+  // what it had not read, as a port's close does); its first byte may land at once.
+  rx_.wire_free_at = std::min(rx_.wire_free_at, t);
   // The USB-serial bridge pulses DTR when a host opens the port; the Uno's auto-reset circuit turns
   // that into a reset. Without it (--no-reset-on-open) the MCU just keeps running.
   if ((options_.reset_on_open && firmware_->resets_on_host_open()) || !powered_) power_on_now(t);

@@ -98,6 +98,9 @@ class McuEngine final : private McuPorts {
   // --vcd: the engine reports its plant reads, wire bytes and I²C windows (null: none).
   void set_trace(McuTrace* trace) { trace_ = trace; }
   [[nodiscard]] long baud() const { return baud_; }
+  [[nodiscard]] BenchNs byte_time() const { return byte_time_; }
+  // When the last host byte received so far completes its stop bit on the modelled RX wire.
+  [[nodiscard]] BenchNs rx_wire_free_at() const { return rx_.wire_free_at; }
   [[nodiscard]] bool lockstep() const { return options_.lockstep_ts_s > 0.0; }
   // Whether a host opening the port resets this MCU: the board resets on DTR (an Uno; a native-USB 32U4
   // does not) and the user did not turn it off.

@@ -13,6 +13,12 @@ namespace {
 // The MCU engine runs loop iterations up to this far ahead of the wall clock, so that a reply's bytes
 // are scheduled well before their release (the first leaves >= 0.7 ms after a command completes).
 constexpr std::int64_t kLookaheadNs = 1'000'000;
+// Host bytes the modelled RX wire may be behind by before the transport reads no more (about what a
+// USB-serial bridge buffers; a host's 4-byte command never comes near it). The engine computes what
+// each received byte causes when it lands, so without a bound a host writing a megabyte at once would
+// have the device computed 40 s ahead (at 250000 baud), its replies held in memory, and the next
+// host's commands queued behind it.
+constexpr std::int64_t kMaxRxBacklogBytes = 256;
 
 class RealClock final : public BenchClock {
  public:
@@ -53,6 +59,13 @@ class RealClock final : public BenchClock {
 
   void receive(McuEngine& engine, std::span<const std::uint8_t> bytes, std::int64_t mono, std::int64_t delivery_latency_ns) override {
     engine.receive(bytes, mono - epoch_ns_ - delivery_latency_ns, mono - epoch_ns_);
+  }
+
+  [[nodiscard]] std::optional<std::int64_t> hold_host_until(const McuEngine& engine) const override {
+    // Read on once the wire has carried what it has (the read after takes at most one buffer).
+    const BenchNs free_at = engine.rx_wire_free_at();
+    if (free_at - now_ns() <= kMaxRxBacklogBytes * engine.byte_time()) return std::nullopt;
+    return epoch_ns_ + free_at;
   }
 
   std::optional<BenchNs> pump(McuEngine& engine, const WireOut& wire) override {
@@ -126,6 +139,8 @@ class LockstepClock final : public BenchClock {
     return std::nullopt;
   }
 
+  // The host's bytes are taken as commands k·ts apart, whenever they come: nothing to wait for.
+  [[nodiscard]] std::optional<std::int64_t> hold_host_until(const McuEngine&) const override { return std::nullopt; }
   void drop_after(BenchNs) override {}  // nothing waits for the wire
   [[nodiscard]] std::uint64_t bytes_refused() const override { return refused_; }
   void add_stats(nlohmann::json&) const override {}

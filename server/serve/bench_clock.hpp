@@ -53,6 +53,9 @@ class BenchClock {
   [[nodiscard]] virtual BenchNs power_on_time() const = 0;
   // Host bytes read at `mono`; the host wrote them about `delivery_latency_ns` earlier.
   virtual void receive(McuEngine& engine, std::span<const std::uint8_t> bytes, std::int64_t mono, std::int64_t delivery_latency_ns) = 0;
+  // After host bytes were received: until when (CLOCK_MONOTONIC) the transport should read no more,
+  // because the modelled wire is that far behind the host; nullopt: read on.
+  [[nodiscard]] virtual std::optional<std::int64_t> hold_host_until(const McuEngine& engine) const = 0;
   // Runs the engine as far as it may run now and hands its bytes on through `wire`. Returns when to
   // pump again (bench time), if the engine has more to do later.
   virtual std::optional<BenchNs> pump(McuEngine& engine, const WireOut& wire) = 0;

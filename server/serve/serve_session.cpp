@@ -124,6 +124,7 @@ nlohmann::json ServeSession::stats_json() {
                       {"rx_discarded_reset", c.rx_discarded_reset},
                       {"tx_lost_reset", c.tx_lost_reset},
                       {"tx_refused_by_host", clock_->bytes_refused()},
+                      {"host_held_back", host_held_back_},
                       {"framing_suspect", c.framing_suspect},
                       {"rx_buffered", engine.rx_available()},
                       {"baud", engine.baud()},
@@ -184,7 +185,9 @@ nlohmann::json ServeSession::state() {
     telemetry.assign(engine.last_telemetry());
     mcu["last_telemetry"] = telemetry.to_json();
   }
-  return {{"plant", p}, {"mcu", mcu}, {"device", device_->describe()}, {"counters", stats_json()}};
+  // Whether a host has the port open, as the server has seen it (a pty's opens and closes arrive
+  // through inotify, a moment after the host's own call).
+  return {{"plant", p}, {"mcu", mcu}, {"device", device_->describe()}, {"host_connected", host_connected_.load()}, {"counters", stats_json()}};
 }
 
 nlohmann::json ServeSession::control(const nlohmann::json& request) {
@@ -257,9 +260,11 @@ void ServeSession::handle_open(std::int64_t mono) {
   McuEngine& engine = device_->engine();
   const BenchNs t = clock_->event_time(engine, mono);
   // A host open resets the MCU (DTR) unless told not to or the board has native USB: only then are the
-  // bytes still queued for the wire lost.
+  // bytes still queued for the wire lost — all of them: those the reset at t cancels, and those due
+  // before t that a late release thread has not written yet, which left before the host's open and so
+  // never reach it (a new host's first byte is its banner's).
   if (transport_->sees_open()) {
-    if (engine.resets_on_host_open()) clock_->drop_after(t);
+    if (engine.resets_on_host_open()) clock_->drop_after(std::numeric_limits<BenchNs>::min());
     engine.host_opened(t);
   }
   pump();
@@ -281,6 +286,12 @@ void ServeSession::on_received(std::span<const std::uint8_t> raw, std::int64_t m
   // A host at the wrong speed: what the device's UART decodes from one host write; the wire faults act on that.
   const std::vector<std::uint8_t> bytes = wire_->inbound(line_->inbound(raw));
   clock_->receive(device_->engine(), bytes, mono, transport_->delivery_latency_ns());
+  // A host writing faster than the wire: the rest waits in the OS's buffer until the wire has carried
+  // this (the host's write blocks, as on a real port), instead of the device being computed ahead.
+  if (const auto until = clock_->hold_host_until(device_->engine())) {
+    ++host_held_back_;
+    transport_->hold_reading_until(*until);
+  }
   pump();
 }
 

@@ -102,6 +102,7 @@ class ServeSession final : private ControlTarget {
   std::recursive_mutex mutex_;  // the device; the control channel shares it
   std::atomic<std::uint64_t> packets_sent_{0};
   std::atomic<bool> host_connected_{false};
+  std::uint64_t host_held_back_ = 0;  // reads paused for a host writing faster than the wire (under mutex_)
   bool stopped_ = false;
 };
 

@@ -39,7 +39,7 @@ namespace fs = std::filesystem;
 class PtyTransport final : public SerialTransport {
  public:
   PtyTransport(boost::asio::io_context& io, std::string link, long baud)
-      : link_(std::move(link)), descriptor_(io), watch_(io), watcher_(PtyOpenWatcher::of(io)) {
+      : link_(std::move(link)), descriptor_(io), watch_(io), hold_(io.get_executor()), watcher_(PtyOpenWatcher::of(io)) {
     const int fd = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
     if (fd < 0 || grantpt(fd) != 0 || unlockpt(fd) != 0) {
       if (fd >= 0) ::close(fd);
@@ -51,6 +51,7 @@ class PtyTransport final : public SerialTransport {
     // sees exactly the bytes sent, with no echo and no CR/LF translation.
     if (!configure_raw(fd, baud)) throw std::system_error(errno, std::generic_category(), "cannot configure " + slave_);
     delivery_latency_ns_ = measure_delivery_latency();
+    slave_fd_ = ::open(slave_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
     // Watched before the link exists, so that no host can open it unseen: a host may open the link
     // as soon as it appears, before start() (a script polling for the file, a tap started after its
     // ready line). Events are handled from start() on.
@@ -81,6 +82,7 @@ class PtyTransport final : public SerialTransport {
   [[nodiscard]] bool sees_open() const override { return true; }
   [[nodiscard]] bool open_seen_before_host_is_ready() const override { return true; }
   [[nodiscard]] std::int64_t delivery_latency_ns() const override { return delivery_latency_ns_; }
+  void hold_reading_until(std::int64_t mono_ns) override { hold_.until(mono_ns); }
 
   void stop() override {
     {
@@ -91,10 +93,13 @@ class PtyTransport final : public SerialTransport {
     }
     boost::system::error_code ignored;
     watch_.cancel();
+    hold_.stop();
     if (watch_id_ >= 0) watcher_->remove(watch_id_);
     watch_id_ = -1;
     descriptor_.cancel(ignored);
     descriptor_.close(ignored);
+    if (slave_fd_ >= 0) ::close(slave_fd_);
+    slave_fd_ = -1;
     std::error_code ec;
     if (fs::is_symlink(fs::symlink_status(link_, ec))) fs::remove(link_, ec);
   }
@@ -154,8 +159,10 @@ class PtyTransport final : public SerialTransport {
   }
 
   void host_arrived(std::int64_t now) {
-    // Stale bytes written while nobody listened must not reach the new host.
+    // Stale bytes written while nobody listened must not reach the new host, and the last host's bytes
+    // still unread (held back, or not read yet) are not the new host's.
     tcflush(descriptor_.native_handle(), TCIOFLUSH);
+    hold_.release();
     {
       std::lock_guard lock(write_mutex_);
       connected_ = true;
@@ -169,16 +176,21 @@ class PtyTransport final : public SerialTransport {
       std::lock_guard lock(write_mutex_);
       connected_ = false;
     }
+    // What the device sent and the host never read waits in the slave's input queue, which outlives the
+    // host's close (the pty lives as long as our master) and which a tcflush of the master does not
+    // reach: the next host would read it before its banner. A real port's buffers go with its last close.
+    if (slave_fd_ >= 0) tcflush(slave_fd_, TCIFLUSH);
     handlers_.closed(now);
   }
 
   void read_more() {
     reading_ = true;
     read_until_end(
-        descriptor_, buffer_, stopped_, [this](std::span<const std::uint8_t> bytes, std::int64_t now) { handlers_.received(bytes, now); },
+        descriptor_, buffer_, stopped_, hold_, [this](std::span<const std::uint8_t> bytes, std::int64_t now) { handlers_.received(bytes, now); },
         [this](std::int64_t) {
-          // EIO: no process holds the slave. Reads resume when inotify reports the next open (reading a
-          // hung-up master would return EIO at once, forever); if a host is already back, shortly.
+          // EIO: no process holds the slave (only when our own descriptor of it could not be opened).
+          // Reads resume when inotify reports the next open (reading a hung-up master would return EIO
+          // at once, forever); if a host is already back, shortly.
           reading_ = false;
           if (!connected_) return;
           watch_.expires_after(std::chrono::milliseconds(1));
@@ -192,12 +204,17 @@ class PtyTransport final : public SerialTransport {
   std::string slave_;
   boost::asio::posix::stream_descriptor descriptor_;
   boost::asio::steady_timer watch_;
+  ReadHold hold_;
   std::shared_ptr<PtyOpenWatcher> watcher_;  // the io_context's one inotify instance
   int watch_id_ = -1;
   bool started_ = false;
   std::int64_t opened_before_start_ = 0;
-  int opens_ = 0;
-  std::int64_t delivery_latency_ns_ = 0;  // open file descriptions of the slave held by other processes
+  int opens_ = 0;  // open file descriptions of the slave held by other processes
+  // Our own descriptor of the slave, opened before the watch (so its open is not a host's) and held
+  // while we serve: the only way to empty the slave's input queue when a host leaves (host_left). With
+  // it the master never reads EIO between hosts.
+  int slave_fd_ = -1;
+  std::int64_t delivery_latency_ns_ = 0;
   bool reading_ = false;
   TransportHandlers handlers_;
   std::array<std::uint8_t, 4096> buffer_{};

@@ -47,6 +47,9 @@ class SerialTransport {
   [[nodiscard]] virtual bool open_seen_before_host_is_ready() const { return false; }
   // How long such a host may take to finish opening when it gives no host_ready.
   [[nodiscard]] virtual std::chrono::milliseconds open_settle_timeout() const { return std::chrono::milliseconds(100); }
+  // The receiver takes no more bytes before mono_ns (CLOCK_MONOTONIC): the next read waits until then,
+  // and meanwhile the OS's buffer holds the host back (stream_read_loop.hpp). Called from `received`.
+  virtual void hold_reading_until(std::int64_t mono_ns) { (void)mono_ns; }
   // The transport's own counters for the stopped line (null: none).
   [[nodiscard]] virtual nlohmann::json stats() const { return nullptr; }
   virtual void stop() = 0;

@@ -36,7 +36,7 @@ class TcpTransport final : public SerialTransport {
  public:
   TcpTransport(boost::asio::io_context& io, const std::string& host_port, std::string option,
                std::unique_ptr<Rfc2217Server> rfc2217)
-      : option_(std::move(option)), acceptor_(io), client_(io), rfc2217_(std::move(rfc2217)) {
+      : option_(std::move(option)), acceptor_(io), client_(io), hold_(io.get_executor()), rfc2217_(std::move(rfc2217)) {
     listen_on(acceptor_, parse_host_port(host_port, option_), option_, 4);
   }
   ~TcpTransport() override { stop(); }
@@ -76,6 +76,7 @@ class TcpTransport final : public SerialTransport {
            std::to_string(ep.port()) + (rfc2217_ ? " -> rfc2217" : " -> tcp");
   }
   [[nodiscard]] bool sees_open() const override { return true; }
+  void hold_reading_until(std::int64_t mono_ns) override { hold_.until(mono_ns); }
   // pyserial's rfc2217 open() raises DTR, then RTS, then purges both ways, emptying its own input in
   // between; its open is complete at the second purge (host_ready).
   [[nodiscard]] bool open_seen_before_host_is_ready() const override { return rfc2217_ != nullptr; }
@@ -98,6 +99,7 @@ class TcpTransport final : public SerialTransport {
     boost::system::error_code ignored;
     acceptor_.close(ignored);
     client_.close(ignored);
+    hold_.stop();
   }
 
  private:
@@ -186,7 +188,7 @@ class TcpTransport final : public SerialTransport {
 
   void read_more() {
     read_until_end(
-        client_, buffer_, stopped_, [this](std::span<const std::uint8_t> bytes, std::int64_t now) { received(bytes, now); },
+        client_, buffer_, stopped_, hold_, [this](std::span<const std::uint8_t> bytes, std::int64_t now) { received(bytes, now); },
         [this](std::int64_t now) {
           std::vector<std::string> last_words;
           {
@@ -204,6 +206,7 @@ class TcpTransport final : public SerialTransport {
   std::string option_;
   tcp::acceptor acceptor_;
   tcp::socket client_;
+  ReadHold hold_;
   std::unique_ptr<Rfc2217Server> rfc2217_;  // null: raw
   TransportHandlers handlers_;
   std::array<std::uint8_t, 4096> buffer_{};

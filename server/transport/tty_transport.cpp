@@ -28,7 +28,7 @@ namespace {
 class TtyTransport final : public SerialTransport {
  public:
   TtyTransport(boost::asio::io_context& io, std::string device, long baud)
-      : device_(std::move(device)), baud_(baud), descriptor_(io), retry_(io) {
+      : device_(std::move(device)), baud_(baud), descriptor_(io), retry_(io), hold_(io.get_executor()) {
     if (!open_device()) throw ConfigError("--attach " + device_ + ": " + std::strerror(errno));
   }
   ~TtyTransport() override { stop(); }
@@ -48,6 +48,7 @@ class TtyTransport final : public SerialTransport {
   [[nodiscard]] bool connected() const override { return connected_; }
   [[nodiscard]] std::string describe() const override { return device_ + " -> " + device_; }
   [[nodiscard]] bool sees_open() const override { return false; }
+  void hold_reading_until(std::int64_t mono_ns) override { hold_.until(mono_ns); }
 
   void stop() override {
     std::lock_guard lock(mutex_);
@@ -56,6 +57,7 @@ class TtyTransport final : public SerialTransport {
     connected_ = false;
     boost::system::error_code ignored;
     retry_.cancel();
+    hold_.stop();
     descriptor_.cancel(ignored);
     descriptor_.close(ignored);
   }
@@ -78,7 +80,7 @@ class TtyTransport final : public SerialTransport {
 
   void read_more() {
     read_until_end(
-        descriptor_, buffer_, stopped_, [this](std::span<const std::uint8_t> bytes, std::int64_t now) { handlers_.received(bytes, now); },
+        descriptor_, buffer_, stopped_, hold_, [this](std::span<const std::uint8_t> bytes, std::int64_t now) { handlers_.received(bytes, now); },
         [this](std::int64_t now) {
           {
             std::lock_guard lock(mutex_);
@@ -110,6 +112,7 @@ class TtyTransport final : public SerialTransport {
   long baud_;
   boost::asio::posix::stream_descriptor descriptor_;
   boost::asio::steady_timer retry_;
+  ReadHold hold_;
   TransportHandlers handlers_;
   std::array<std::uint8_t, 4096> buffer_{};
   std::mutex mutex_;
