@@ -37,6 +37,10 @@ class DashboardServer {
   // A page whose socket has taken no frame for this long (every frame refused, its queue full) is
   // disconnected and counted (pages_dropped_stalled): nothing is held for a page that stopped reading.
   static constexpr double kStalledPageS = 5.0;
+  // The kernel's share of a page's queue (SO_SNDBUF, which Linux doubles): without it the send buffer
+  // grows to megabytes for a page that reads nothing, which it takes a minute of frames to fill, and a
+  // slow page is shown frames that old. Enough for a 200-seat lab's stream at 50 ms round trip.
+  static constexpr int kPageSendBufferBytes = 128 * 1024;
 
   // ConfigError on a bad address, a failed bind, a non-loopback address without a token, or a rate
   // outside 1..1000 Hz.

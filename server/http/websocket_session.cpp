@@ -26,6 +26,8 @@ void WebSocketSession::start(beast::http::request<beast::http::string_body> requ
   // synchronous read (boostorg/beast#1373), so the socket is closed with unread data, the kernel sends a
   // reset and the peer may never read the close frame (1009) telling it why.
   ws_.read_message_max(0);  // no limit of its own
+  beast::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().set_option(boost::asio::socket_base::send_buffer_size(DashboardServer::kPageSendBufferBytes), ignored);
   ws_.text(true);
   auto self = shared_from_this();
   ws_.async_accept(request, [this, self](const beast::error_code& ec) {
