@@ -68,6 +68,10 @@ hilbench_test(test_tap tap/tap_test.cpp)
 hilbench_test(test_identify identify/identify_test.cpp identify/furuta_record_test.cpp identify/fit_plot_test.cpp)
 hilbench_test(test_scenario scenario/scenario_cli_test.cpp scenario/metrics_test.cpp scenario/suite_shards_test.cpp)
 hilbench_test(test_balboa plant/balboa_seed002_test.cpp serve/balboa_text_firmware_test.cpp serve/balboa_serve_test.cpp serve/balboa_rocky_host.cpp)
+# The faults the bench survives (docs/reliability.md#faults-survived): killed hosts, a full disk and a
+# killed server under --record, a crowd of control clients, a stalled dashboard page, a flooding host.
+hilbench_test(test_reliability reliability/host_killed_test.cpp reliability/record_faults_test.cpp reliability/control_flood_test.cpp
+              reliability/dashboard_stall_test.cpp reliability/pty_flood_test.cpp http/web_client.cpp)
 hilbench_test(test_balance REAL_TIME serve/pty_balance_test.cpp serve/true_state_monitor.cpp serve/furuta_lqr_host.cpp serve/balboa_rocky_host.cpp)
 target_link_libraries(test_balance PRIVATE hilbench_client)  # its PeriodicTimer
 
@@ -107,6 +111,8 @@ if(HILBENCH_BENCHMARKS)
   target_link_libraries(bench_timing PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support)
   add_executable(bench_density bench/bench_density.cpp)
   target_link_libraries(bench_density PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support hilbench_control_math)
+  add_executable(bench_soak bench/bench_soak.cpp http/web_client.cpp)
+  target_link_libraries(bench_soak PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support)
   add_executable(bench_lockstep bench/bench_lockstep.cpp)
   target_link_libraries(bench_lockstep PRIVATE hilbench_server hilbench_plant hilbench_protocol hilbench_test_support)
 endif()
