@@ -30,6 +30,8 @@ void WebSocketSession::start(beast::http::request<beast::http::string_body> requ
   // synchronous read (boostorg/beast#1373), so the socket is closed with unread data, the kernel sends a
   // reset and the peer may never read the close frame (1009) telling it why.
   ws_.read_message_max(0);  // no limit of its own
+  beast::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().set_option(boost::asio::socket_base::send_buffer_size(DashboardServer::kPageSendBufferBytes), ignored);
   ws_.text(true);
   auto self = shared_from_this();
   ws_.async_accept(request, [this, self](const beast::error_code& ec) {
@@ -128,7 +130,16 @@ void WebSocketSession::send(const nlohmann::json& message) {
 
 bool WebSocketSession::send_frame(const std::shared_ptr<const std::string>& frame) {
   if (closed_) return false;
-  if (frames_queued_ >= DashboardServer::kMaxQueuedFrames) return false;
+  if (frames_queued_ >= DashboardServer::kMaxQueuedFrames) {
+    // Its socket has taken nothing for kStalledPageS: a page that stopped reading (a frozen tab, a peer
+    // gone without a word). It is let go rather than held on to; a live page reconnects by itself.
+    if (++frames_refused_in_row_ >= core_->stalled_after_frames()) {
+      ++core_->pages_dropped_stalled;
+      fail();
+    }
+    return false;
+  }
+  frames_refused_in_row_ = 0;
   enqueue(frame, true);
   return true;
 }
