@@ -94,11 +94,15 @@ TEST(Identify, RecoversAPerturbedUnitFromASimulatedCsvAndWritesAServablePreset) 
 }
 
 // The shipped preset is the output-error optimum of the shared real record: identify started from it
-// (and from three drawn starts) comes back to it, every parameter within a tenth of its standard error.
+// (and from a drawn start) comes back to it, every parameter within a tenth of its standard error. Two
+// starts, not the default four: the other two add nothing here (one ends at the same cost, one at a local
+// cost 4.7 times higher) and took 58 % of the run, which under the sanitizers is a minute of CPU more (a
+// sensitivity run costs about 20 plain runs there, 3 in the optimised build); docs/identify.md has the
+// four-start run.
 TEST(Identify, TheSharedRealRecordReproducesTodaysPresetWithinItsStandardErrors) {
   const fs::path record = fs::path(source_dir()) / ".." / "shared" / "data" / "aeroshield_ident.csv";
   if (!fs::exists(record)) GTEST_SKIP() << "no " << record << " beside the repository";
-  const nlohmann::json report = identify({"--plant", "aeroshield", "--data", record.string()});
+  const nlohmann::json report = identify({"--plant", "aeroshield", "--data", record.string(), "--starts", "2"});
   ASSERT_FALSE(report.contains("exit_code")) << report.dump();
   const nlohmann::json base = nlohmann::json::parse(std::ifstream(fs::path(source_dir()) / "fixtures" / "plants" / "aeroshield.json"));
   for (const auto& p : report["params"]) {
@@ -106,6 +110,7 @@ TEST(Identify, TheSharedRealRecordReproducesTodaysPresetWithinItsStandardErrors)
     EXPECT_NEAR(p["value"].get<double>(), preset, 0.1 * p["std_error"].get<double>()) << p["name"];
   }
   EXPECT_NEAR(report["fit_percent"].get<double>(), 82.2, 0.1);
+  EXPECT_EQ(report["gradient"], "sensitivity");
 }
 
 // --gradient: central differences on request; sensitivities where the plant cannot carry them is an
