@@ -144,16 +144,13 @@ TEST_F(DashboardTest, BadWebSocketMessagesGetAnErrorAndServingGoesOn) {
   ASSERT_TRUE(e);
   EXPECT_NE((*e)["error"].get<std::string>().find("binary messages are not understood"), std::string::npos);
   // Each of these ended the server (found by tests/fuzz/fuzz_websocket): a number beyond a double's range
-  // (nlohmann's out_of_range, not a parse error), bytes that are not UTF-8 quoted in the error (the reply
-  // threw while being written), a "cmd" that is not a string (read as the hello's string).
+  // (nlohmann's out_of_range, not a parse error), a "cmd" that is not a string (read as the hello's string).
+  // (Text that is not UTF-8 cannot reach the page's handler: Beast fails such a text frame with 1007, as
+  // RFC 6455 asks.)
   ws.send_text(R"({"cmd":"tap","dtheta":1e999})");
   e = ws.next_of("error");
   ASSERT_TRUE(e);
   EXPECT_NE((*e)["error"].get<std::string>().find("number overflow parsing '1e999'"), std::string::npos) << e->dump();
-  ws.send_text("{\"cmd\":\xe1\xdd}");
-  e = ws.next_of("error");
-  ASSERT_TRUE(e);
-  EXPECT_NE((*e)["error"].get<std::string>().find("malformed JSON at byte"), std::string::npos) << e->dump();
   const auto numeric = ws.request({{"cmd", 7}});
   EXPECT_FALSE(numeric["ok"].get<bool>());
   EXPECT_NE(numeric["error"].get<std::string>().find("cmd: expected a string"), std::string::npos) << numeric.dump();
@@ -176,7 +173,7 @@ TEST_F(DashboardTest, BadWebSocketMessagesGetAnErrorAndServingGoesOn) {
 
   server_->stop();
   const auto stats = server_->final_stats();
-  EXPECT_EQ(stats["dashboard"]["bad_messages"], 5);
+  EXPECT_EQ(stats["dashboard"]["bad_messages"], 4);
   EXPECT_GE(stats["dashboard"]["pages_total"], 3);
 }
 
