@@ -181,18 +181,21 @@ class ConfigTable {
     ConfigKeyDoc d{k.section, k.key, "", "", k.unit, "", k.meaning};
     std::visit(
         [&](auto member) {
-          using T = std::remove_reference_t<decltype(defaults.*member)>;
-          if constexpr (std::is_same_v<T, double> || std::is_same_v<T, int>) {
-            d.type = std::is_same_v<T, double> ? "number" : "integer";
+          using T = std::remove_cvref_t<decltype(defaults.*member)>;  // defaults is const: T was const int, and every key fell to the string branch
+          if constexpr (std::is_same_v<T, bool>) {
+            d.type = "boolean";
+            d.fallback = defaults.*member ? "true" : "false";
+          } else if constexpr (std::is_arithmetic_v<T>) {
+            // Every numeric field, not only int and double: an unsigned one fell to the string branch,
+            // where `string = 400` is operator=(char) (UBSan under clang: 400 is not a char).
+            d.type = std::is_floating_point_v<T> ? "number" : "integer";
             d.fallback = format_number(static_cast<double>(defaults.*member));
             if (std::isfinite(k.min) || std::isfinite(k.max)) {
               d.range = "[" + (std::isfinite(k.min) ? format_number(k.min) : std::string("-inf")) + ", " +
                         (std::isfinite(k.max) ? format_number(k.max) : std::string("inf")) + "]";
             }
-          } else if constexpr (std::is_same_v<T, bool>) {
-            d.type = "boolean";
-            d.fallback = defaults.*member ? "true" : "false";
           } else {
+            static_assert(std::is_same_v<T, std::string>, "a config field is a number, a boolean or a string");
             d.type = "string";
             d.fallback = defaults.*member;
             d.range = join(split_choices(k.choices), " | ");
