@@ -46,7 +46,9 @@ class ByteReleaser {
   virtual void start(bool realtime_priority) = 0;
   virtual void stop() = 0;
   virtual void push(std::vector<ScheduledByte> bytes) = 0;
-  // Drops every byte not released by bench time t (a reset); returns how many.
+  // Drops every byte not released by bench time t (a reset); returns how many. On return no byte taken
+  // for release before the call is still being written (a batch in the thread's hands is finished
+  // first): a host's open can then be sure that nothing queued before it reaches the new host.
   virtual std::size_t drop_after(std::int64_t t_ns) = 0;
 
   [[nodiscard]] virtual std::uint64_t bytes_refused() const = 0;

@@ -51,7 +51,8 @@ class ReleaseService::Queue final : public ByteReleaser {
     std::vector<std::shared_ptr<PacketRecord>> lost;
     std::size_t n = 0;
     {
-      std::lock_guard lock(service_.mutex_);
+      std::unique_lock lock(service_.mutex_);
+      service_.wait_round_done(lock, this);
       n = erase_after(queue_, t_ns, lost);
     }
     for (const auto& record : lost) completed_(record, monotonic_ns() - epoch_ns_, false);
@@ -162,11 +163,15 @@ void ReleaseService::add(Queue* q) {
   wake_.notify_one();
 }
 
+void ReleaseService::wait_round_done(std::unique_lock<std::mutex>& lock, const Queue* q) {
+  released_.wait(lock, [&] { return !releasing_ || std::find(releasing_queues_.begin(), releasing_queues_.end(), q) == releasing_queues_.end(); });
+}
+
 void ReleaseService::remove(Queue* q) {
   // The thread writes a round's batches with the lock released: a queue in that round is removed (and
   // then destroyed) only once the round has ended.
   std::unique_lock lock(mutex_);
-  released_.wait(lock, [&] { return !releasing_ || std::find(releasing_queues_.begin(), releasing_queues_.end(), q) == releasing_queues_.end(); });
+  wait_round_done(lock, q);
   std::erase(queues_, q);
 }
 

@@ -41,11 +41,13 @@ class ReleaseService {
   void run();
   void add(Queue* q);
   void remove(Queue* q);
+  // Under `lock`: waits until the thread is not writing q's batch (a round takes them unlocked).
+  void wait_round_done(std::unique_lock<std::mutex>& lock, const Queue* q);
 
   std::int64_t min_gap_ns_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;      // the thread: a byte due sooner, a queue added, stop
-  std::condition_variable released_;  // remove(): the round that was writing its queue has ended
+  std::condition_variable released_;  // remove(), drop_after(): the round that was writing its queue has ended
   std::vector<Queue*> queues_;
   std::int64_t planned_wake_ = 0;    // absolute CLOCK_MONOTONIC ns the thread sleeps until (0: idle)
   std::int64_t earliest_wake_ = 0;   // the previous wake-up + min_gap: no wake-up before it

@@ -47,7 +47,8 @@ std::size_t TxScheduler::drop_after(std::int64_t t_ns) {
   std::vector<std::shared_ptr<PacketRecord>> lost;
   std::size_t n = 0;
   {
-    std::lock_guard lock(mutex_);
+    std::unique_lock lock(mutex_);
+    written_batch_.wait(lock, [&] { return !writing_; });
     n = erase_after(queue_, t_ns, lost);
   }
   for (const auto& record : lost) completed_(record, monotonic_ns() - epoch_ns_, false);
@@ -77,6 +78,7 @@ void TxScheduler::run() {
       if (queue_.front().completes) finished.emplace_back(std::move(queue_.front().completes), queue_.front().release);
       queue_.pop_front();
     }
+    writing_ = true;
     lock.unlock();
     std::size_t accepted = 0;
     if (!batch.empty()) accepted = write_(batch);
@@ -87,6 +89,8 @@ void TxScheduler::run() {
       completed_(record, written_at, accepted == batch.size());
     }
     lock.lock();
+    writing_ = false;
+    written_batch_.notify_all();
     for (const auto& [record, release] : finished) {
       lateness_.add(static_cast<double>(written_at - release) * 1e-3);
     }

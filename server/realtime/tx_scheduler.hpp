@@ -48,6 +48,8 @@ class TxScheduler final : public ByteReleaser {
   CompletedFn completed_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
+  std::condition_variable written_batch_;  // drop_after(): the batch being written is done
+  bool writing_ = false;                   // the thread is writing a batch it took, unlocked
   std::deque<ScheduledByte> queue_;
   LatenessWindow lateness_{1 << 17};
   bool stopping_ = false;

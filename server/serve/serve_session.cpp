@@ -267,7 +267,14 @@ void ServeSession::handle_open(std::int64_t mono) {
     if (engine.resets_on_host_open()) clock_->drop_after(std::numeric_limits<BenchNs>::min());
     engine.host_opened(t);
   }
-  pump();
+  // On the real clock, pumped once the transport has finished the open: a pty takes the new host's
+  // bytes only after the open handler has dropped the old ones, and a banner pumped now could be due
+  // before that. (In lockstep nothing is released late: the bytes are written now, as callers expect.)
+  if (clock_->lockstep()) return pump();
+  boost::asio::post(io_, [this] {
+    std::lock_guard lock(mutex_);
+    if (!stopped_) pump();
+  });
 }
 
 void ServeSession::on_closed(std::int64_t mono) {

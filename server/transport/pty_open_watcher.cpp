@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <unistd.h>
 #include <mutex>
 #include <system_error>
 
@@ -47,23 +48,34 @@ void PtyOpenWatcher::remove(int watch) {
 
 void PtyOpenWatcher::read_events() {
   reading_ = true;
-  // The handler holds the watcher alive while a read is pending; transports remove their watches first.
-  notify_.async_read_some(boost::asio::buffer(events_), [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
+  // Waits, then reads in the handler (not async_read_some, whose read the reactor may do long before
+  // the handler runs): events are never held read but not yet handed on, so take_pending() keeps their
+  // order. The handler holds the watcher alive while a wait is pending; transports remove their watches
+  // first.
+  notify_.async_wait(boost::asio::posix::stream_descriptor::wait_read, [self = shared_from_this()](const boost::system::error_code& ec) {
     self->reading_ = false;
     if (ec) return;
+    self->take_pending();
+    if (!self->handlers_.empty()) self->read_events();
+  });
+}
+
+void PtyOpenWatcher::take_pending() {
+  while (true) {
+    const ssize_t n = ::read(notify_.native_handle(), events_.data(), events_.size());  // IN_NONBLOCK
+    if (n <= 0) return;  // EAGAIN: nothing more queued
     const std::int64_t now = monotonic_ns();
-    for (std::size_t at = 0; at + sizeof(inotify_event) <= n;) {
+    for (std::size_t at = 0; at + sizeof(inotify_event) <= static_cast<std::size_t>(n);) {
       inotify_event event{};
-      std::memcpy(&event, self->events_.data() + at, sizeof event);
+      std::memcpy(&event, events_.data() + at, sizeof event);
       at += sizeof(inotify_event) + event.len;
-      const auto it = self->handlers_.find(event.wd);
-      if (it != self->handlers_.end()) {
+      const auto it = handlers_.find(event.wd);
+      if (it != handlers_.end()) {
         const Handler handler = it->second;  // a copy: the handler may remove its own watch
         handler(event.mask, now);
       }
     }
-    if (!self->handlers_.empty()) self->read_events();
-  });
+  }
 }
 
 }  // namespace hilbench

@@ -31,6 +31,9 @@ class PtyOpenWatcher : public std::enable_shared_from_this<PtyOpenWatcher> {
   // Watches `path`; returns the watch to remove. std::system_error when inotify refuses.
   [[nodiscard]] int add(const std::string& path, Handler handler);
   void remove(int watch);
+  // Hands on, now, every open and close the kernel has queued: a transport calls it before reading a
+  // host's bytes, so that a host's open is handled before the bytes it wrote after it.
+  void take_pending();
 
  private:
   void read_events();

@@ -163,11 +163,14 @@ class PtyTransport final : public SerialTransport {
     // still unread (held back, or not read yet) are not the new host's.
     tcflush(descriptor_.native_handle(), TCIOFLUSH);
     hold_.release();
+    // The open first: the MCU's reset drops what it had still to send, and waits for a batch being
+    // written (ByteReleaser::drop_after); only then may bytes reach the new host. (The session pumps
+    // the reset's first bytes after this returns, so none is refused for coming too soon.)
+    handlers_.opened(now);
     {
       std::lock_guard lock(write_mutex_);
       connected_ = true;
     }
-    handlers_.opened(now);
     if (!reading_) read_more();
   }
 
@@ -197,7 +200,10 @@ class PtyTransport final : public SerialTransport {
           watch_.async_wait([this](const boost::system::error_code& e) {
             if (!e && !stopped_ && !reading_) read_more();
           });
-        });
+        },
+        // A host's open (a reset) is handled before the bytes it wrote after opening: the kernel has
+        // queued the open's inotify event by the time those bytes can be read.
+        [this] { watcher_->take_pending(); });
   }
 
   std::string link_;

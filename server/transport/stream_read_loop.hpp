@@ -62,26 +62,32 @@ class ReadHold {
 // may be done by the reactor before the handlers of events that came earlier have run: the bytes are
 // taken from the OS in order with the transport's other handlers (a pty host's open flushes the last
 // host's unread bytes, and no read done before that flush may hand them on after it).
-template <class Stream, class Buffer, class Received, class Ended>
-void read_until_end(Stream& stream, Buffer& buffer, const bool& stopped, ReadHold& hold, Received received, Ended ended) {
+// `before_read` runs in the handler just before each read (a pty hands on the opens queued by then).
+template <class Stream, class Buffer, class Received, class Ended, class BeforeRead = void (*)()>
+void read_until_end(Stream& stream, Buffer& buffer, const bool& stopped, ReadHold& hold, Received received, Ended ended,
+                    BeforeRead before_read = [] {}) {
   if (!stream.non_blocking()) {
     boost::system::error_code ignored;
     stream.non_blocking(true, ignored);  // a read finding nothing (flushed meanwhile) waits again, never blocks
   }
-  stream.async_wait(Stream::wait_read, [&stream, &buffer, &stopped, &hold, received, ended](const boost::system::error_code& wait_ec) mutable {
+  stream.async_wait(Stream::wait_read, [&stream, &buffer, &stopped, &hold, received, ended, before_read](const boost::system::error_code& wait_ec) mutable {
     if (stopped || wait_ec == boost::asio::error::operation_aborted) return;
     boost::system::error_code ec = wait_ec;
     std::size_t n = 0;
-    if (!ec) n = stream.read_some(boost::asio::buffer(buffer), ec);
+    if (!ec) {
+      before_read();
+      if (stopped) return;
+      n = stream.read_some(boost::asio::buffer(buffer), ec);
+    }
     const std::int64_t now = monotonic_ns();
     if (ec == boost::asio::error::would_block || ec == boost::asio::error::try_again) {
-      read_until_end(stream, buffer, stopped, hold, std::move(received), std::move(ended));
+      read_until_end(stream, buffer, stopped, hold, std::move(received), std::move(ended), std::move(before_read));
       return;
     }
     if (!ec && n > 0) {
       received(std::span<const std::uint8_t>(buffer.data(), n), now);
-      auto read_on = [&stream, &buffer, &stopped, &hold, received, ended]() mutable {
-        if (!stopped) read_until_end(stream, buffer, stopped, hold, std::move(received), std::move(ended));
+      auto read_on = [&stream, &buffer, &stopped, &hold, received, ended, before_read]() mutable {
+        if (!stopped) read_until_end(stream, buffer, stopped, hold, std::move(received), std::move(ended), std::move(before_read));
       };
       if (!hold.wait_then(read_on)) read_on();
       return;
