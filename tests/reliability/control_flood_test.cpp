@@ -186,7 +186,9 @@ TEST(ControlFlood, AClientThatNeverReadsIsHeldBackNotBuffered) {
   const int commands = host.commands();
   EXPECT_TRUE(eventually([&] { return host.commands() >= commands + 20; }, 30.0)) << "the host is served";
   const std::int64_t rss_after = process_usage(server.pid()).rss_kb;
-  EXPECT_LT(rss_after - rss_before, 16 * 1024) << "kB held for " << greedy_answered << " unread replies";
+  if (kRssTracksHeldMemory) {
+    EXPECT_LT(rss_after - rss_before, 16 * 1024) << "kB held for " << greedy_answered << " unread replies";
+  }
   ::testing::Test::RecordProperty("greedy_requests_sent", static_cast<int>(sent_requests));
   ::testing::Test::RecordProperty("greedy_requests_answered", static_cast<int>(greedy_answered));
   greedy.close();

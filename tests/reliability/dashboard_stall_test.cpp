@@ -155,7 +155,9 @@ TEST(DashboardStall, OnePageOfFiftyNeverReadsItIsDroppedAndCountedTheOthersAndTh
   }
   host.stop();
   EXPECT_EQ(host.replies(), host.commands());
-  EXPECT_LT(rss_after - rss_before, 16 * 1024) << "kB; the stalled page took " << queued_for_it << " bytes once it read";
+  if (kRssTracksHeldMemory) {
+    EXPECT_LT(rss_after - rss_before, 16 * 1024) << "kB; the stalled page took " << queued_for_it << " bytes once it read";
+  }
   EXPECT_EQ(server.stop(), 0) << server.errors();
   ::testing::Test::RecordProperty("stalled_page_bytes_held", static_cast<int>(queued_for_it));
 }

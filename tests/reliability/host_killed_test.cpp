@@ -149,7 +149,7 @@ TEST(HostKilled, FiveHundredTimesMidPacketThenACleanSessionIsBitExact) {
   // transport's flush at an open, as a closed port's buffer goes): every byte read is accounted for.
   const auto rx = stats.at("rx_bytes").get<std::size_t>();
   EXPECT_LE(rx, written + 4 * patterns.size());
-  EXPECT_EQ(stats.at("commands"), static_cast<std::size_t>(mid_reply) + patterns.size());
+  EXPECT_EQ(stats.at("commands"), static_cast<std::size_t>(mid_reply) + patterns.size()) << stats.dump();
   EXPECT_EQ(stats.at("rx_discarded_boot").get<std::size_t>() + stats.at("rx_discarded_reset").get<std::size_t>() + 4 * stats.at("commands").get<std::size_t>(), rx);
   EXPECT_EQ(stats.at("framing_suspect"), 0);
   EXPECT_EQ(stats.at("resets"), 1 + 1 + 500 + 1) << "power-on, the warm session's, each killed host's, the clean session's open";

@@ -11,6 +11,22 @@
 
 namespace hilbench::test {
 
+// Whether a process's RSS says what it holds. Under AddressSanitizer (the sanitizer build, whose server
+// is built the same way) freed memory stays quarantined, 256 MB by default, and its shadow with it, so
+// RSS rises with churn rather than with what is kept; the tests compare RSS only without it (their
+// counts and bounded queues are checked in both builds).
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kRssTracksHeldMemory = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kRssTracksHeldMemory = false;
+#else
+inline constexpr bool kRssTracksHeldMemory = true;
+#endif
+#else
+inline constexpr bool kRssTracksHeldMemory = true;
+#endif
+
 struct ProcessUsage {
   std::int64_t rss_kb = -1;  // VmRSS
   int fds = -1;              // entries of /proc/PID/fd

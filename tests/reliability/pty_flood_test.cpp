@@ -67,8 +67,12 @@ TEST(PtyFlood, AHostWritesAMegabyteWithoutReadingAndClosesNothingGrowsTheNextHos
   const ProcessUsage after = process_usage(server.pid());
   EXPECT_EQ(after.fds, before.fds);
   EXPECT_EQ(after.threads, before.threads);
-  EXPECT_LT(flooded.rss_kb - before.rss_kb, 2048) << "kB taken for a 1 MB flood";
-  EXPECT_LT(after.rss_kb - before.rss_kb, 2048) << "kB";
+  if (kRssTracksHeldMemory) {
+    EXPECT_LT(flooded.rss_kb - before.rss_kb, 2048) << "kB taken for a 1 MB flood";
+  }
+  if (kRssTracksHeldMemory) {
+    EXPECT_LT(after.rss_kb - before.rss_kb, 2048) << "kB";
+  }
   next.close();
 
   ASSERT_EQ(server.stop(), 0) << server.errors();

@@ -3,6 +3,8 @@
 // short, then refused, as on a full disk), and the server itself is SIGKILLed. In both, every line on
 // disk is whole (the header, the journal's '#' lines, each row with the header's columns and the
 // packets numbered without a gap); with the disk full the server says so once and serves on.
+// (/dev/full, Recorder.AFullDiskEndsTheRecordAndServingGoesOn, refuses every write whole: it never cuts
+// a row, so it cannot show that the record is cut back to its last whole line.)
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -31,14 +33,28 @@ std::string read_text(const std::filesystem::path& file) {
   return s.str();
 }
 
+// How a record may end.
+enum class Ending {
+  whole_line,
+  // A whole line, or a line cut where a 4 KiB page of the file ends: Linux checks for a fatal signal
+  // between the page-sized pieces of one write(2), so SIGKILL can stop a row's write there and only
+  // there. What precedes the cut is still whole lines.
+  whole_line_or_cut_at_a_page,
+};
+
 // Checks that every line of a record is whole and returns how many packet rows it has: the header line
 // and the journal lines are JSON after their prefix, the column line comes second, every row has the
-// header's columns and rows number the packets 0, 1, 2, ... The file ends with a newline.
-std::size_t whole_rows(const std::filesystem::path& file) {
-  const std::string text = read_text(file);
+// header's columns and rows number the packets 0, 1, 2, ...
+std::size_t whole_rows(const std::filesystem::path& file, Ending ending = Ending::whole_line) {
+  std::string text = read_text(file);
   EXPECT_FALSE(text.empty());
   if (text.empty()) return 0;
-  EXPECT_EQ(text.back(), '\n') << file << " ends inside a line";
+  if (text.back() != '\n') {
+    EXPECT_TRUE(ending == Ending::whole_line_or_cut_at_a_page && text.size() % 4096 == 0)
+        << file << " ends inside a line, at byte " << text.size();
+    text.erase(text.rfind('\n') + 1);  // the cut row is not a row; the readers name it (too few columns)
+    ::testing::Test::RecordProperty("cut_at_a_page", static_cast<int>(read_text(file).size()));
+  }
   std::istringstream in(text);
   std::string line;
   std::size_t number = 0, columns = 0, rows = 0;
@@ -64,8 +80,8 @@ std::size_t whole_rows(const std::filesystem::path& file) {
     if (::testing::Test::HasFailure()) return rows;
     ++rows;
   }
-  // The project's own reader takes it as it is.
-  const CsvTable table = read_csv(file);
+  // The project's own reader takes it (its whole lines).
+  const CsvTable table = parse_csv(text, file.string());
   EXPECT_EQ(table.rows.size(), rows);
   return rows;
 }
@@ -108,7 +124,8 @@ TEST(RecordFaults, TheDiskFillsMidRowTheRecordEndsOnAWholeRowAndServingGoesOn) {
 }
 
 // The server killed outright at a random moment of a busy session (seeded), ten times: whatever was on
-// disk is whole rows.
+// disk is whole rows (each row is one write(2), made when its packet's last byte has left; a kill lands
+// between two writes, or, at the most, cuts one where a page of the file ends).
 TEST(RecordFaults, TheServerSigkilledWhileRecordingLeavesOnlyWholeRows) {
   std::mt19937 rng(2024);
   std::uniform_int_distribution<int> replies_before_kill(1, 300);
@@ -136,7 +153,7 @@ TEST(RecordFaults, TheServerSigkilledWhileRecordingLeavesOnlyWholeRows) {
     going = false;
     host_thread.join();
     SCOPED_TRACE("round " + std::to_string(round) + ", killed after " + std::to_string(kill_after) + " replies");
-    const std::size_t rows = whole_rows(record);
+    const std::size_t rows = whole_rows(record, Ending::whole_line_or_cut_at_a_page);
     EXPECT_LE(rows, static_cast<std::size_t>(commands) + 1) << "no more rows than packets (the boot packet and one per command)";
     if (HasFailure()) return;
   }
