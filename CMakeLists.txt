@@ -64,6 +64,10 @@ if(HILBENCH_SANITIZE)
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
   add_link_options(-fsanitize=address,undefined)
+  # One name for "built with ASan" whatever the compiler: GCC defines __SANITIZE_ADDRESS__, clang 14 only
+  # answers __has_feature(address_sanitizer), and code that asked GCC's question alone silently took the
+  # uninstrumented branch under clang (libsimavr's leak suppression, for one).
+  add_compile_definitions(HILBENCH_ASAN=1)
 endif()
 if(HILBENCH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -30,7 +30,7 @@ RealtimeSetup make_current_thread_realtime(int priority) {
 }
 
 bool lock_process_memory() {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(HILBENCH_ASAN)
   return false;
 #else
   return mlockall(MCL_CURRENT | MCL_FUTURE) == 0;

@@ -43,7 +43,7 @@ std::string last_simavr_message() {
 
 }  // namespace
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(HILBENCH_ASAN)
 // simavr (not instrumented, not ours) keeps some allocations of an avr_t (IRQ tables, peripheral
 // buffers) until process exit; avr_terminate() does not free them. LeakSanitizer would fail every run of
 // the sanitizer build at exit for that, so leaks allocated inside libsimavr only are suppressed. Our own
