@@ -301,7 +301,7 @@ HILBENCH_REGISTRATION = cli::CommandRegistry::instance().add({
                 {"durations-out", "FILE", "merge this run's times into FILE (the mean over --repeat)", ""},
                 {"repeat", "N", "run every scenario N times (flaky hunting: each run reported, the mixed named)", "1"},
                 {"tag", "TAG", "only scenarios with this tag (repeatable: any of them)", "", true},
-                {"exclude-tag", "TAG", "leave out scenarios with this tag (repeatable)", "", true}},
+                {"exclude-tag", "TAG", "leave out scenarios with this tag", "", true}},
     .max_positional = 1000,
     .run = run_suite,
 });

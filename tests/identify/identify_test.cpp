@@ -113,6 +113,25 @@ TEST(Identify, TheSharedRealRecordReproducesTodaysPresetWithinItsStandardErrors)
   EXPECT_EQ(report["gradient"], "sensitivity");
 }
 
+// The shipped twin preset aeroshield-deadband is the optimum of the same record with the structure the
+// cross-validation chose (docs/identify.md): started at it, the seven-parameter fit stays there and
+// scores 89.54 %, seven points above the report's preset. One start: it begins at the answer.
+TEST(Identify, TheDeadbandPresetIsTheSharedRecordsOptimumWithTheChosenStructure) {
+  const fs::path record = fs::path(source_dir()) / ".." / "shared" / "data" / "aeroshield_ident.csv";
+  if (!fs::exists(record)) GTEST_SKIP() << "no " << record << " beside the repository";
+  const nlohmann::json report = identify({"--plant", "aeroshield-deadband", "--data", record.string(), "--starts", "1", "--params",
+                                          "thrust_a,gravity_b,gravity_offset_e,viscous_c,coulomb_f,motor_tau_s,thrust_deadband_v"});
+  ASSERT_FALSE(report.contains("exit_code")) << report.dump();
+  const nlohmann::json preset =
+      nlohmann::json::parse(std::ifstream(fs::path(source_dir()) / "fixtures" / "plants" / "aeroshield-deadband.json"));
+  EXPECT_EQ(preset["base"], "aeroshield");
+  for (const auto& p : report["params"]) {
+    const double shipped = preset["params"][p["name"].get<std::string>()].get<double>();
+    EXPECT_NEAR(p["value"].get<double>(), shipped, 0.1 * p["std_error"].get<double>()) << p["name"];
+  }
+  EXPECT_NEAR(report["fit_percent"].get<double>(), 89.54, 0.05);
+}
+
 // --gradient: central differences on request; sensitivities where the plant cannot carry them is an
 // error naming why, and auto falls back saying why.
 TEST(Identify, GradientChoiceIsReportedAndAnUnavailableOneIsSaid) {

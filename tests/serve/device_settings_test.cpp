@@ -127,7 +127,7 @@ std::string fault_text(const FaultKind& kind) {
 
 TEST(DeviceRefusals, EveryPresetRefusesEachFlagAndFaultItsDeviceLacksAndTakesTheRest) {
   const std::vector<std::string> all = presets();
-  ASSERT_EQ(all.size(), 8u) << "a new preset: this test covers it by itself; update the count";
+  ASSERT_EQ(all.size(), 9u) << "a new preset: this test covers it by itself; update the count";
   int refused_flags = 0, refused_faults = 0;
   for (const std::string& plant : all) {
     SCOPED_TRACE(plant);
