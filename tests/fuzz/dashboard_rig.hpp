@@ -7,7 +7,9 @@
 #include <sys/socket.h>
 
 #include <array>
+#include <functional>
 #include <memory>
+#include <stdexcept>
 #include <span>
 #include <string>
 

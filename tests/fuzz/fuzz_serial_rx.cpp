@@ -89,17 +89,15 @@ void run_real_clock(const Config& c, Reader& in) {
   McuEngine& engine = device->engine();
   HostLine line(engine, c.device.baud_auto);
   std::optional<long> host_baud = c.host_baud ? c.host_baud : std::optional<long>(engine.baud());
-  std::uint64_t to_host = 0;
   BenchNs now = 0;
   const auto pump = [&] {
     line.observe(host_baud);
     engine.run_until(now + kLookaheadNs);
     std::vector<ScheduledByte> out = engine.take_scheduled();
-    line.outbound(out);
-    to_host += out.size();
+    line.outbound(out);  // what the host's UART decodes of them
   };
-  engine.power_on(0);
-  if (engine.resets_on_host_open()) engine.host_opened(0);
+  engine.power_on(0);  // the board is powered, then the host opens the port (a reset where the board has one)
+  engine.host_opened(0);
   pump();
   while (!in.done()) {
     const std::uint8_t op = in.byte();
@@ -124,18 +122,13 @@ void run_real_clock(const Config& c, Reader& in) {
   }
   now = std::min(kMaxBenchNs, now + 1'000'000'000);
   pump();
-  (void)to_host;
 }
 
 // The host's end of an in-process line that, like a pty, reports the speed the host set.
 class FuzzLine final : public SerialTransport {
  public:
   void start(TransportHandlers handlers) override { handlers_ = std::move(handlers); }
-  std::size_t write(std::span<const std::uint8_t> bytes) override {
-    if (!open_) return 0;
-    written_ += bytes.size();
-    return bytes.size();
-  }
+  std::size_t write(std::span<const std::uint8_t> bytes) override { return open_ ? bytes.size() : 0; }
   [[nodiscard]] bool connected() const override { return open_; }
   [[nodiscard]] std::optional<long> host_baud() const override { return baud_; }
   [[nodiscard]] std::string describe() const override { return "fuzz line"; }
@@ -157,7 +150,6 @@ class FuzzLine final : public SerialTransport {
   TransportHandlers handlers_;
   bool open_ = false;
   std::optional<long> baud_;
-  std::uint64_t written_ = 0;
 };
 
 void run_lockstep(const Config& c, Reader& in) {
