@@ -7,6 +7,7 @@
 
 #include "core/config_error.hpp"
 #include "core/json_reader.hpp"
+#include "core/text.hpp"
 
 namespace hilbench {
 
@@ -57,13 +58,26 @@ IntegratorSettings parse_integrator_settings(const nlohmann::json& object, const
     }
     field = v;
   };
-  positive("rtol", s.rtol);
+  // A step (or step limit) below a microsecond is below the MCU's own clock (micros()) and a plant file
+  // with one cannot be served: 1e-10 s took a minute of CPU per simulated second, so `serve` fell behind
+  // for ever and one fuzzed file hung a harness. A relative tolerance below 1e-14 is under what doubles
+  // resolve in these states (the solvers then only shrink their steps).
+  const auto at_least = [&](const char* key, double& field, double floor, const char* why) {
+    positive(key, field);
+    if (object.contains(key) && field < floor) {
+      throw ConfigError(where + "." + key + ": expected a number >= " + format_number(floor) + " (" + why + "), got " +
+                        object.at(key).dump());
+    }
+  };
+  constexpr double kMinStepS = 1e-6;
+  constexpr double kMinRtol = 1e-14;
+  at_least("rtol", s.rtol, kMinRtol, "below what doubles resolve");
   positive("atol", s.atol);
-  positive("max_step_s", s.max_step_s);
-  positive("rk4_step_s", s.rk4_step_s);
-  positive("arkode_rtol", s.arkode_rtol);
+  at_least("max_step_s", s.max_step_s, kMinStepS, "1 us, the MCU's clock resolution");
+  at_least("rk4_step_s", s.rk4_step_s, kMinStepS, "1 us, the MCU's clock resolution");
+  at_least("arkode_rtol", s.arkode_rtol, kMinRtol, "below what doubles resolve");
   positive("arkode_atol", s.arkode_atol);
-  positive("arkode_max_step_s", s.arkode_max_step_s);
+  at_least("arkode_max_step_s", s.arkode_max_step_s, kMinStepS, "1 us, the MCU's clock resolution");
   if (object.contains("arkode_table")) {
     const std::string table = require_string(object, "arkode_table", where);
     bool known = false;

@@ -141,6 +141,20 @@ TEST(PlantFile, BadIntegratorValuesAreNamed) {
   j = preset_json();
   j["integrator"]["rtol"] = 0;
   EXPECT_NE(load_error(dir, j.dump()).find("integrator.rtol: expected a number > 0"), std::string::npos);
+  // Found by fuzz_plant_file: a step of 1.9e-10 s was taken and a minute of CPU went to each simulated
+  // second. Steps and step limits have a floor of 1 us, relative tolerances of 1e-14.
+  for (const char* key : {"rk4_step_s", "max_step_s", "arkode_max_step_s"}) {
+    j = preset_json();
+    j["integrator"][key] = 1.922181674e-10;
+    const std::string msg = load_error(dir, j.dump());
+    EXPECT_NE(msg.find(std::string("integrator.") + key + ": expected a number >= 1e-06 (1 us, the MCU's clock resolution), got 1.922181674e-10"),
+              std::string::npos) << msg;
+    j["integrator"][key] = 1e-6;
+    EXPECT_EQ(load_error(dir, j.dump()), "(no error)") << key;
+  }
+  j = preset_json();
+  j["integrator"]["arkode_rtol"] = 1e-15;
+  EXPECT_NE(load_error(dir, j.dump()).find("integrator.arkode_rtol: expected a number >= 1e-14"), std::string::npos);
 }
 
 TEST(PlantFile, UnknownModelAndPresetAreNamed) {
