@@ -28,6 +28,14 @@ namespace hilbench {
 
 namespace {
 
+// The sketch's long (int32) accumulators, added as the AVR adds them: a sum past INT32_MAX wraps (two's
+// complement) on the device, where in C++ it is undefined. fuzz_rerun_record found the integrated gyro
+// angle passing INT32_MAX millidegrees in a record listened to for 5.6 hours of device time; the device
+// keeps running with the wrapped value, and so does this.
+std::int32_t avr_add(std::int32_t a, std::int32_t b) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(a) + static_cast<std::uint32_t>(b));
+}
+
 using controllers::RockyController;
 using controllers::RockySensors;
 
@@ -231,13 +239,13 @@ class BalboaTextFirmware final : public DeviceFirmware {
     } else {
       rate_mdeg_s = raw_rate * 1000 / 29;
     }
-    angle_mdeg_ += static_cast<std::int32_t>(static_cast<std::int64_t>(rate_mdeg_s) * step_ms / 1000);
+    angle_mdeg_ = avr_add(angle_mdeg_, static_cast<std::int32_t>(static_cast<std::int64_t>(rate_mdeg_s) * step_ms / 1000));
     for (std::size_t i = 0; i < 2; ++i) {
       // Balboa32U4Encoders keeps 16-bit counters; integrateEncoders() accumulates their deltas.
       const auto now16 = static_cast<std::int16_t>(counts[i]);
       speed_[i] = static_cast<std::int16_t>(now16 - last_counts_[i]);
       last_counts_[i] = now16;
-      distance_[i] += speed_[i];
+      distance_[i] = avr_add(distance_[i], speed_[i]);
     }
     if (imu.a[0] < 0) {
       // lyingDown(): motors off, distances zero, and the angle re-seeded when the body is nearly still.
