@@ -9,6 +9,10 @@
 #include "fuzz_support.hpp"
 #include "rerun/record_rerun.hpp"
 
+namespace {
+constexpr hilbench::BenchNs kMaxRerunDeviceNs = 600'000'000'000;
+}  // namespace
+
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   hilbench::fuzz::silence_streams();
   return 0;
@@ -19,6 +23,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto file = fuzz::Scratch::instance().write("record.csv", fuzz::text(data, size));
   fuzz::refused_cleanly_or_ran("rerun record", [&] {
     const RecordFile record = read_record_file(file);
+    // A record of hours of device time is real work, not a hang (a Balboa listened to for 5.6 h reruns in
+    // a minute under ASan): past 10 minutes of device time the input is read, not rerun, so that one
+    // fuzzed time stamp does not turn into a timeout. The long rerun that once found a bug is a test
+    // (Rerun.ABalboaListenedToForHoursWrapsItsAngleAsTheDeviceDoes).
+    for (const JournalEntry& entry : record.journal) {
+      if (entry.input.t > kMaxRerunDeviceNs) return;
+    }
     (void)wire_json(rerun_record(record, RerunOptions{}).to_json());  // as rerun --json prints it
   });
   return 0;

@@ -311,5 +311,19 @@ TEST(Recorder, AFullDiskEndsTheRecordAndServingGoesOn) {
   EXPECT_EQ(stats.at("record_rows"), 0u);
 }
 
+// Found by fuzz_rerun_record: a Balboa running the report's sketch, listened to for 5.6 hours of device
+// time, integrates its gyro angle past INT32_MAX millidegrees. On the AVR the sketch's long wraps; the
+// emulation added it as a C++ int32_t, undefined behaviour that UBSan stops on (the sanitizer build's
+// hilbench then exits with its report). The rerun reproduces the record (no packets: a listening host).
+// It takes 5 s here and a minute under the sanitizers, which is why the fuzz harness skips records this
+// long and this test holds the case.
+TEST(Rerun, ABalboaListenedToForHoursWrapsItsAngleAsTheDeviceDoes) {
+  const auto record = std::filesystem::path(source_dir()) / "tests" / "fuzz" / "corpus" / "fuzz_rerun_record" /
+                      "regress-balboa-text-angle-wraps-after-hours.csv";
+  const ProcessResult r = run_hilbench({"rerun", record.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("0 packets identical"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace hilbench::test
