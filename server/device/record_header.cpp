@@ -115,8 +115,13 @@ RecordHeader parse_record_header(const nlohmann::json& header, const std::string
   h.device = require_string(header, "device", where);
   h.device_hash = require_string(header, "device_hash", where);
   h.protocol = require_string(header, "protocol", where);
-  h.wall_epoch_ns = static_cast<std::int64_t>(require_number(header.at("wall_epoch_ns"), key_path(where, "wall_epoch_ns")));
-  h.model_epoch_ns = static_cast<std::int64_t>(require_number(header.at("model_epoch_ns"), key_path(where, "model_epoch_ns")));
+  // Within what an int64 of nanoseconds holds (292 years), checked before the conversion: a number past
+  // it made the cast undefined (found by fuzz_rerun_record).
+  constexpr double kEpochBoundNs = 9.2e18;
+  h.wall_epoch_ns = static_cast<std::int64_t>(
+      require_number_in(header.at("wall_epoch_ns"), -kEpochBoundNs, kEpochBoundNs, key_path(where, "wall_epoch_ns")));
+  h.model_epoch_ns = static_cast<std::int64_t>(
+      require_number_in(header.at("model_epoch_ns"), -kEpochBoundNs, kEpochBoundNs, key_path(where, "model_epoch_ns")));
   if (header.at("wall_epoch_ns").is_number_integer()) h.wall_epoch_ns = header.at("wall_epoch_ns").get<std::int64_t>();
   if (header.at("model_epoch_ns").is_number_integer()) h.model_epoch_ns = header.at("model_epoch_ns").get<std::int64_t>();
 

@@ -268,6 +268,16 @@ TEST(Rerun, ADamagedRowOrHeaderValueIsAConfigErrorNamingIt) {
     (void)read_record_file(odd);  // a ConfigError, or read as not a tap record; nothing else may escape
   } catch (const ConfigError&) {
   }
+  // An epoch past what int64 nanoseconds hold was converted before it was checked (undefined; found by
+  // fuzz_rerun_record): now named.
+  header = nlohmann::json::parse(text.substr(std::strlen(PacketRecorder::kHeaderPrefix), first_newline - std::strlen(PacketRecorder::kHeaderPrefix)));
+  header["wall_epoch_ns"] = 2.8e54;
+  try {
+    (void)read_record_file(dir.write("epoch.csv", PacketRecorder::kHeaderPrefix + header.dump() + text.substr(first_newline)));
+    FAIL() << "an epoch of 2.8e54 ns was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("wall_epoch_ns"), std::string::npos) << e.what();
+  }
 }
 
 // A difference quotes the record's cell, whatever its bytes: `rerun --json` threw while printing a cell
