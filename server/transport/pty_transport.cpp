@@ -162,6 +162,10 @@ class PtyTransport final : public SerialTransport {
     // Stale bytes written while nobody listened must not reach the new host, and the last host's bytes
     // still unread (held back, or not read yet) are not the new host's.
     tcflush(descriptor_.native_handle(), TCIOFLUSH);
+    // And the slave's input queue once more: bytes written just before the last host's close can still
+    // be in the kernel's flip buffer when host_left flushes, and reach the line discipline after it (the
+    // pty's worker moves them later; under load, milliseconds later).
+    if (slave_fd_ >= 0) tcflush(slave_fd_, TCIFLUSH);
     hold_.release();
     // The open first: the MCU's reset drops what it had still to send, and waits for a batch being
     // written (ByteReleaser::drop_after); only then may bytes reach the new host. (The session pumps

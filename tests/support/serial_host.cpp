@@ -1,5 +1,7 @@
 #include "serial_host.hpp"
 
+#include <termios.h>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <unistd.h>
@@ -23,6 +25,10 @@ SerialHost::~SerialHost() { close(); }
 void SerialHost::close() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
+}
+
+void SerialHost::discard_input() {
+  if (fd_ >= 0) tcflush(fd_, TCIFLUSH);
 }
 
 void SerialHost::write(const std::vector<std::uint8_t>& bytes) {

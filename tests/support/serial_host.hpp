@@ -21,6 +21,8 @@ class SerialHost {
   std::vector<std::uint8_t> read(std::size_t n, double timeout_s = 5.0);
   std::string read_line(double timeout_s = 5.0);  // up to and including '\n'
   void close();
+  // Drops what the port has received and not read, as pyserial's open does (reset_input_buffer).
+  void discard_input();
   [[nodiscard]] int fd() const { return fd_; }
 
  private:
